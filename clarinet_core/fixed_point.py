@@ -1,0 +1,221 @@
+"""Fixed point, local stability and static bifurcation diagram (§2.2–2.3, App. B.2).
+
+At constant γ the fixed point ``x* = G(x*)`` (Eq. fixed_point_G_def) sits at
+``p = 0``, so ``x* = F(0)/2 = ζ(1-γ)sqrt(γ)/2`` (Eq. phi0).  Its stability is
+set by ``G'(x*)`` (Eq. eqRec:GppF): ``|G'| < 1`` below the static threshold
+``γ_st = 1/3`` and ``G' < -1`` above it.  ``G'(x*) = 0`` at the superstable
+point ``γ_ss(ζ)``.
+"""
+from __future__ import annotations
+
+import math
+
+import mpmath
+import numpy as np
+
+from ._numeric import check_range, check_zeta, is_mp, check_n_iter
+from .model import G
+
+__all__ = ["GAMMA_ST", "gamma_st", "gamma_ss", "fixed_point", "dG_fixed",
+           "d2G_fixed", "two_state_amplitude", "two_state_x",
+           "static_bifurcation"]
+
+#: Static oscillation threshold of the lossless model, γ_st = 1/3 (§2.2).
+GAMMA_ST = 1.0 / 3.0
+
+
+def _as_result(a):
+    return a[()] if isinstance(a, np.ndarray) and a.ndim == 0 else a
+
+
+def _gamma_arr(gamma, lo=0.0, hi=1.0):
+    check_range("gamma", gamma, lo, hi)
+    return np.asarray(gamma, dtype=float)
+
+
+def gamma_st(zeta=0.5):
+    """Static oscillation threshold γ_st = 1/3, independent of ζ (§2.2).
+
+    It is the root of ``G'(x*(γ)) = -1`` in Eq. (eqRec:GppF):
+    ``-2sqrt(γ) + (1-3γ)ζ = -(2sqrt(γ) + (1-3γ)ζ)``  ⇔  ``γ = 1/3``.
+    """
+    check_zeta(zeta)
+    if is_mp(zeta):
+        return mpmath.mpf(1) / 3
+    return GAMMA_ST
+
+
+def _gamma_ss_ops(zeta, ops):
+    # 2 sqrt(γ) = (1 - 3γ) ζ ; s = sqrt(γ):  3ζ s² + 2 s - ζ = 0
+    s = (ops.sqrt(1 + 3 * zeta * zeta) - 1) / (3 * zeta)
+    return s * s
+
+
+def gamma_ss(zeta):
+    """Superstable point γ_ss(ζ), where ``G'(x*(γ_ss)) = 0`` (§4.1).
+
+    From Eq. (eqRec:GppF), ``2 sqrt(γ) = (1-3γ)ζ``, whose positive root in
+    ``s = sqrt(γ)`` is ``s = (sqrt(1+3ζ²) - 1)/(3ζ)``.
+
+    Parameters
+    ----------
+    zeta : float, array_like or mpmath.mpf
+        Embouchure parameter in (0, 1).
+
+    Returns
+    -------
+    float, ndarray or mpmath.mpf
+    """
+    check_zeta(zeta)
+    if is_mp(zeta):
+        return _gamma_ss_ops(mpmath.mpf(zeta), mpmath)
+    return _as_result(_gamma_ss_ops(np.asarray(zeta, float), np))
+
+
+def fixed_point(gamma, zeta):
+    """Fixed point ``x*(γ) = ζ(1-γ)sqrt(γ)/2`` (Eqs. fixed_point_G_def, phi0).
+
+    Parameters
+    ----------
+    gamma : float, array_like or mpmath.mpf
+        Mouth pressure, in [0, 1] (above 1 the reed is closed at rest).
+    zeta : float, array_like or mpmath.mpf
+        Embouchure parameter in (0, 1).
+
+    Returns
+    -------
+    float, ndarray or mpmath.mpf
+    """
+    check_zeta(zeta)
+    check_range("gamma", gamma, 0.0, 1.0)
+    if is_mp(gamma, zeta):
+        g = mpmath.mpf(gamma)
+        return zeta * (1 - g) * mpmath.sqrt(g) / 2
+    g = np.asarray(gamma, float)
+    return _as_result(np.asarray(zeta, float) * (1 - g) * np.sqrt(g) / 2)
+
+
+def dG_fixed(gamma, zeta):
+    """``G'(x*(γ))`` (Eq. eqRec:GppF): ``(-2√γ + (1-3γ)ζ) / (2√γ + (1-3γ)ζ)``.
+
+    Parameters
+    ----------
+    gamma : float, array_like or mpmath.mpf
+        Mouth pressure in [0, 1].
+    zeta : float, array_like or mpmath.mpf
+        Embouchure parameter in (0, 1).
+
+    Returns
+    -------
+    float, ndarray or mpmath.mpf
+    """
+    check_zeta(zeta)
+    check_range("gamma", gamma, 0.0, 1.0)
+    if is_mp(gamma, zeta):
+        s = mpmath.sqrt(mpmath.mpf(gamma))
+        a = (1 - 3 * mpmath.mpf(gamma)) * zeta
+        return (-2 * s + a) / (2 * s + a)
+    g = np.asarray(gamma, float)
+    s = np.sqrt(g)
+    a = (1 - 3 * g) * np.asarray(zeta, float)
+    return _as_result((-2 * s + a) / (2 * s + a))
+
+
+def d2G_fixed(gamma, zeta):
+    """``G''(x*(γ)) = -8ζ(3γ+1) / (2√γ + (1-3γ)ζ)³`` (Eq. 18).
+
+    Note: evaluating the printed Eq. (16) at ``p = 0`` gives the opposite
+    sign; Eq. (18) is the correct one (checked against finite differences of
+    :func:`clarinet_core.G` in the tests).
+    """
+    check_zeta(zeta)
+    check_range("gamma", gamma, 0.0, 1.0, lo_open=True)
+    if is_mp(gamma, zeta):
+        g = mpmath.mpf(gamma)
+        return -8 * zeta * (3 * g + 1) / (2 * mpmath.sqrt(g) + (1 - 3 * g) * zeta) ** 3
+    g = np.asarray(gamma, float)
+    z = np.asarray(zeta, float)
+    return _as_result(-8 * z * (3 * g + 1) / (2 * np.sqrt(g) + (1 - 3 * g) * z) ** 3)
+
+
+def two_state_amplitude(gamma, zeta=0.5):
+    """Closed-form two-state oscillation of the lossless model (static regime).
+
+    The square-wave regime alternates ``p = ±P`` with the same flow
+    ``u = F(P) = F(-P)``; solving gives ``P² = (1-γ)(3γ-1)`` for
+    ``1/3 <= γ <= 1/2`` and ``P = γ`` (reed beating) for ``1/2 <= γ <= 1``.
+    In the ``x`` variable the two states are ``x± = (u ± P)/2``: this
+    function returns the half peak-to-peak amplitude ``P/2`` of ``x``
+    (0 below γ_st).  It does not depend on ζ.
+
+    Parameters
+    ----------
+    gamma : float or array_like, in [0, 1]
+    zeta : float, in (0, 1)
+
+    Returns
+    -------
+    float or ndarray
+    """
+    check_zeta(zeta)
+    g = _gamma_arr(gamma)
+    P = np.where(g <= 1 / 3, 0.0,
+                 np.where(g <= 0.5, np.sqrt(np.clip((1 - g) * (3 * g - 1), 0, None)), g))
+    return _as_result(P / 2)
+
+
+def two_state_x(gamma, zeta):
+    """The two values ``x± = (u ± P)/2`` of the static two-state regime.
+
+    Returns
+    -------
+    (x_minus, x_plus) : tuple of float or ndarray
+        Equal to ``x*`` below γ_st.
+    """
+    check_zeta(zeta)
+    g = _gamma_arr(gamma)
+    half = np.asarray(two_state_amplitude(g, zeta))
+    u = np.asarray(F_at(2 * half, g, zeta))
+    return _as_result(u / 2 - half), _as_result(u / 2 + half)
+
+
+def F_at(p, gamma, zeta):
+    from .model import F
+    return F(p, gamma, zeta)
+
+
+def static_bifurcation(gamma, zeta, n_transient=2000, n_keep=16, x0=None):
+    """Attractor of the map at constant γ, computed by iterating ``G`` itself.
+
+    For each γ the map is iterated ``n_transient`` times from ``x0`` (default:
+    the fixed point plus 1e-3, so that an unstable fixed point is left), and
+    the next ``n_keep`` iterates are returned: one distinct value below
+    γ_st, two in the two-state regime, more if the regime period-doubles.
+
+    Parameters
+    ----------
+    gamma : array_like
+        Values of γ in [0, 1].
+    zeta : float
+        Embouchure parameter in (0, 1).
+    n_transient, n_keep : int
+        Iterations discarded, iterations kept.
+    x0 : float, optional
+        Starting point.
+
+    Returns
+    -------
+    ndarray, shape (len(gamma), n_keep)
+    """
+    check_zeta(zeta)
+    check_n_iter(n_transient)
+    check_n_iter(n_keep)
+    g = np.atleast_1d(_gamma_arr(gamma))
+    x = (np.asarray(fixed_point(g, zeta)) + 1e-3) if x0 is None else np.full_like(g, x0)
+    for _ in range(n_transient):
+        x = G(x, g, zeta)
+    out = np.empty((g.size, n_keep))
+    for k in range(n_keep):
+        x = G(x, g, zeta)
+        out[:, k] = x
+    return out

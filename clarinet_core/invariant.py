@@ -1,0 +1,342 @@
+"""The invariant curve φ_ε(γ) (§2.2, App. B).
+
+The invariant curve is the orbit that stays near the fixed points while γ
+ramps: ``φ_ε(γ) = G(φ_ε(γ-ε), γ)`` (Eqs. eqdiff_1ArtRec, invcurve_1A).
+
+Perturbation series to any order
+--------------------------------
+Writing the orbit in the variables of the reed, ``p_n = φ(γ) - φ(γ-ε)`` and
+``u_n = φ(γ) + φ(γ-ε)`` must satisfy ``u = F(p) = f(γ - p)`` with
+``f(Δ) = ζ(1-Δ)sqrt(Δ)`` (App. B.1: the F form gives simpler expressions
+than G).  Inserting ``φ = Σ ε^i φ_i`` (Eq. invcurve_series) and collecting
+powers of ε gives an explicit triangular recursion
+
+    φ_i = (R_i + P_i) / 2,
+
+where ``P_i`` (order-i part of ``p``) only involves ``φ_0 … φ_{i-1}`` and
+their γ-derivatives, and ``R_i`` is the order-i part of ``f(γ - p)``.
+Everything is carried as truncated Taylor series in ``h = γ' - γ`` (Taylor-
+mode automatic differentiation), and ``Δ^{1/2}`` of a series is obtained
+from ``S² = Δ`` order by order, so the cost is O(K²) series products for K
+terms — no symbolic algebra, any K.  φ_0, φ_1, φ_2 reproduce Eqs. phi0–phi2.
+
+Invariant curve to working precision
+------------------------------------
+The series is asymptotic: the article's 8 terms are not accurate enough for
+the "actual envelope" of Fig. sim09.  :func:`invariant_curve_grid` computes
+the invariant orbit on a ramp's grid by sweeping *forward* with ``G`` where
+the curve attracts (γ < γ_st: errors shrink by |G'| < 1 per step) and
+*backward* with ``G^{-1}`` where it repels (γ > γ_st: errors shrink by
+1/|G'|), each sweep started from the series where its error is smallest.
+"""
+from __future__ import annotations
+
+import math
+
+import gmpy2
+import mpmath
+import numpy as np
+
+from ._numeric import (MATH_OPS, check_digits, check_order, check_positive,
+                       check_range, check_zeta, digits_to_bits, gmpy2_ops,
+                       is_mp, to_mpf, to_mpfr)
+from .fixed_point import GAMMA_ST, dG_fixed, fixed_point
+from .model import _G_scalar, _Ginv_scalar
+
+__all__ = ["perturbation_terms", "perturbation_taylor", "invariant_curve",
+           "invariant_curve_grid", "series_error_estimate"]
+
+
+# --------------------------------------------------------------------------
+# truncated Taylor series arithmetic (arrays of shape (N, L))
+# --------------------------------------------------------------------------
+def _mul(a, b, L):
+    """Cauchy product of two batches of series, truncated to length L."""
+    out = np.zeros((a.shape[0], L), dtype=a.dtype)
+    if a.dtype == object:
+        out[:] = 0 * a[0, 0]
+    La, Lb = a.shape[1], b.shape[1]
+    for k in range(min(L, La)):
+        n = min(L - k, Lb)
+        if n > 0:
+            out[:, k:k + n] += a[:, k:k + 1] * b[:, :n]
+    return out
+
+
+def _deriv(a, r, L, comb):
+    """Taylor series of φ^{(r)}/r! from that of φ: c[s] = C(s+r, r) a[s+r]."""
+    n = min(L, a.shape[1] - r)
+    out = a[:, r:r + n] * comb[r][:n]
+    return out
+
+
+def _binomial_series(alpha, L, one):
+    """Coefficients of (1 + t)^alpha, t-power series of length L."""
+    c = [one]
+    for m in range(1, L):
+        c.append(c[-1] * (alpha - (m - 1)) / m)
+    return c
+
+
+def perturbation_taylor(gamma, zeta, order):
+    """Taylor coefficients of the perturbation terms φ_i around each γ.
+
+    Parameters
+    ----------
+    gamma : float, array_like, or mpmath.mpf (or object array of them)
+        Points γ in (0, 1).
+    zeta : float or mpmath.mpf
+        Embouchure parameter ζ in (0, 1).
+    order : int
+        Highest order K >= 0.
+
+    Returns
+    -------
+    list of ndarray
+        ``phi[i][:, m] = φ_i^{(m)}(γ)/m!`` for ``m = 0 … K-i``.
+    """
+    check_zeta(zeta)
+    K = check_order(order)
+    check_range("gamma", gamma, 0.0, 1.0, lo_open=True, hi_open=True)
+    mp = is_mp(gamma, zeta)
+    if mp:
+        g = np.atleast_1d(np.array(gamma, dtype=object)).ravel()
+        g = np.array([mpmath.mpf(v) for v in g], dtype=object)
+        one = mpmath.mpf(1)
+        zeta = mpmath.mpf(zeta)
+        sqrt = np.vectorize(mpmath.sqrt, otypes=[object])
+    else:
+        g = np.atleast_1d(np.asarray(gamma, dtype=float)).ravel()
+        one = 1.0
+        zeta = float(zeta)
+        sqrt = np.sqrt
+    N, L = g.size, K + 1
+    dtype = object if mp else float
+    comb = [np.array([one * math.comb(s + r, r) for s in range(L)], dtype=dtype)
+            for r in range(L)]
+    # Δ_0 = γ + h ; S_0 = sqrt(γ + h) ; inv2S0 = 1 / (2 S_0)
+    sg = sqrt(g)
+    bh = _binomial_series(one / 2, L, one)
+    bm = _binomial_series(-one / 2, L, one)
+    ginv = one / g
+    powg = np.empty((N, L), dtype=dtype)
+    powg[:, 0] = one
+    for m in range(1, L):
+        powg[:, m] = powg[:, m - 1] * ginv
+    S0 = (sg[:, None] * powg) * np.array(bh, dtype=dtype)
+    inv2S0 = ((one / (2 * sg))[:, None] * powg) * np.array(bm, dtype=dtype)
+    D0 = np.zeros((N, L), dtype=dtype)
+    D0[:] = 0 * one
+    D0[:, 0] = g
+    if L > 1:
+        D0[:, 1] = one
+    Phi, Delta, S = [], [D0], [S0]
+    R0 = zeta * (S0 - _mul(D0, S0, L))
+    Phi.append(R0 / 2)
+    for i in range(1, K + 1):
+        Li = L - i
+        # P_i = - Σ_{j<i} (-1)^{i-j} D_{i-j} Φ_j
+        P = np.zeros((N, Li), dtype=dtype)
+        P[:] = 0 * one
+        for j in range(i):
+            r = i - j
+            P -= (-1) ** r * _deriv(Phi[j], r, Li, comb)
+        Delta.append(-P)
+        # S_i = (Δ_i - Σ_{a=1}^{i-1} S_a S_{i-a}) / (2 S_0)
+        acc = Delta[i].copy()
+        for a in range(1, i):
+            acc -= _mul(S[a], S[i - a], Li)
+        S.append(_mul(acc, inv2S0, Li))
+        # R_i = ζ (S_i - Σ_{a=0}^{i} Δ_a S_{i-a})
+        DS = np.zeros((N, Li), dtype=dtype)
+        DS[:] = 0 * one
+        for a in range(0, i + 1):
+            DS += _mul(Delta[a], S[i - a], Li)
+        R = zeta * (S[i][:, :Li] - DS)
+        Phi.append((R + P) / 2)
+    return Phi
+
+
+def _shape_like(values, gamma):
+    if isinstance(gamma, mpmath.mpf):
+        return values[0]
+    shape = np.shape(gamma)
+    out = values.reshape(shape)
+    return out[()] if out.ndim == 0 else out
+
+
+def perturbation_terms(gamma, zeta, order):
+    """Perturbation terms φ_0(γ) … φ_K(γ) of the invariant curve (App. B).
+
+    Computed automatically to any order K by the recursion described in the
+    module docstring.  φ_0 = x* (Eq. phi0); φ_1, φ_2 equal Eqs. phi1, phi2.
+
+    Parameters
+    ----------
+    gamma : float, array_like or mpmath.mpf
+        Mouth pressure(s), in (0, 1).
+    zeta : float or mpmath.mpf
+        Embouchure parameter in (0, 1).
+    order : int
+        K >= 0.
+
+    Returns
+    -------
+    list of K+1 arrays (or mpmath numbers), shaped like ``gamma``.
+    """
+    Phi = perturbation_taylor(gamma, zeta, order)
+    return [_shape_like(P[:, 0], gamma) for P in Phi]
+
+
+def invariant_curve(gamma, zeta, eps, order=8):
+    """Invariant curve from the series ``φ_ε = Σ_{i<=K} ε^i φ_i(γ)`` (Eq. invcurve_series).
+
+    Parameters
+    ----------
+    gamma : float, array_like or mpmath.mpf
+        Mouth pressure(s), in (0, 1).
+    zeta : float or mpmath.mpf
+        Embouchure parameter ζ in (0, 1).
+    eps : float or mpmath.mpf
+        Ramp rate ε > 0.
+    order : int
+        Number K of correction terms (the article uses 8).
+
+    Returns
+    -------
+    float, ndarray or mpmath.mpf
+    """
+    check_positive("eps", eps)
+    terms = perturbation_terms(gamma, zeta, order)
+    total = terms[-1]
+    for t in reversed(terms[:-1]):
+        total = total * eps + t
+    return total
+
+
+def series_error_estimate(gamma, zeta, eps, order=8):
+    """|ε^K φ_K(γ)|: size of the last retained term, a proxy of the series error."""
+    terms = perturbation_terms(gamma, zeta, order)
+    return np.abs(np.asarray(terms[-1], dtype=float)) * float(eps) ** order
+
+
+def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
+                         gamma_cap=0.99, return_info=False):
+    """Invariant curve on the grid γ_n = γ_0 + nε, n = 0..n_last, to working precision.
+
+    The grid orbit φ_n = G(φ_{n-1}, γ_n) is computed by a forward sweep in
+    the attracting region (γ < γ_st) and a backward sweep with
+    :func:`clarinet_core.G_inverse` in the repelling region (γ >= γ_st).
+    The backward sweep starts beyond ``n_last`` (the ramp is extended up to
+    ``gamma_cap``) so that the series error at its start is damped by
+    ``Π 1/|G'|``; the forward sweep starts at the grid point that minimises
+    ``|ε^K φ_K| Π|G'|`` (the estimated error reaching γ_st).  Below that
+    start point the series value is used.
+
+    Parameters
+    ----------
+    zeta : float
+        ζ in (0, 1).
+    eps : float
+        ε > 0.
+    gamma0 : float
+        γ_0 in [0, 1).
+    n_last : int
+        Last grid index needed.
+    digits : int, optional
+        Working precision in decimal digits (None: float64).
+    order : int
+        Order of the series used at the start points.
+    gamma_cap : float
+        Largest γ used when extending the ramp for the backward sweep.
+    return_info : bool
+        Also return a dict with the start indices and the error estimates.
+
+    Returns
+    -------
+    phi : ndarray (n_last + 1,)
+        float64, or object array of mpmath.mpf when ``digits`` is given.
+    info : dict, only if ``return_info``
+    """
+    check_zeta(zeta)
+    check_positive("eps", eps)
+    check_range("gamma0", gamma0, 0.0, 1.0, hi_open=True)
+    digits = check_digits(digits)
+    if not isinstance(n_last, (int, np.integer)) or n_last < 1:
+        raise ValueError(f"n_last = {n_last!r} must be an integer >= 1")
+    z, e, g0 = float(zeta), float(eps), float(gamma0)
+    n_cap = int(math.floor((gamma_cap - g0) / e))
+    n_top = max(n_last, min(n_cap, n_last + 10**6))
+    gam = g0 + e * np.arange(n_top + 1)
+    gam = gam[gam < 1.0]
+    n_top = gam.size - 1
+    n_st = int(np.searchsorted(gam, GAMMA_ST))          # first γ_n >= γ_st
+    logdG = np.log(np.abs(dG_fixed(np.clip(gam, 0, 1), z)) + 1e-300)
+    # ---- backward start: as far as useful, at most n_top
+    need = (digits if digits else 17) * math.log(10) + 10
+    acc = np.cumsum(logdG[n_st:])            # log expansion from n_st upward
+    n_b = n_top
+    if acc.size and acc[-1] > need:
+        n_b = max(n_last, n_st + int(np.searchsorted(acc, need)) + 1)
+        n_b = min(n_b, n_top)
+    # ---- forward start: minimise log(series error) + damping to n_st
+    valid = np.nonzero(gam[:n_st] > 1e-3)[0]
+    n_a = None
+    if valid.size:
+        err = np.log(series_error_estimate(gam[valid], z, e, order) + 1e-300)
+        damp = np.array([logdG[k + 1:n_st].sum() for k in valid])
+        n_a = int(valid[np.argmin(err + damp)])
+    # ---- sweeps
+    if digits is None:
+        ops = MATH_OPS
+        phi = np.empty(n_top + 1)
+        lo = n_a if n_a is not None else n_st
+        phi[:] = np.nan
+        good = gam > 0
+        phi[good] = invariant_curve(gam[good], z, e, order)
+        if n_a is not None:
+            for n in range(n_a + 1, n_st):
+                phi[n] = _G_scalar(phi[n - 1], gam[n], z, ops)[0]
+        for n in range(n_b, n_st, -1):
+            phi[n - 1] = _Ginv_scalar(phi[n], gam[n], z, ops)
+        out = phi[:n_last + 1]
+        if np.isnan(out).any():
+            raise ValueError("the invariant curve is undefined at γ = 0; "
+                             "use gamma0 > 0")
+    else:
+        bits = digits_to_bits(digits)
+        with mpmath.workdps(digits + 5):
+            mz, me, mg0 = mpmath.mpf(zeta), mpmath.mpf(eps), mpmath.mpf(gamma0)
+            gm = [mg0 + n * me for n in range(n_top + 1)]
+
+            def series_at(n):
+                return invariant_curve(gm[n], mz, me, order)
+            vals = [None] * (n_top + 1)
+            for n in range(0, n_top + 1):
+                if (n_a is not None and n < n_a) or n in (n_a, n_b):
+                    if gam[n] <= 0:
+                        raise ValueError("the invariant curve is undefined at "
+                                         "γ = 0; use gamma0 > 0")
+                    vals[n] = series_at(n)
+            if n_a is None:
+                for n in range(0, n_st):
+                    vals[n] = series_at(n)
+        with gmpy2.local_context(gmpy2.context(), precision=bits + 16):
+            ops = gmpy2_ops()
+            zr = gmpy2.mpfr(str(zeta))
+            g0r, er = gmpy2.mpfr(str(gamma0)), gmpy2.mpfr(str(eps))
+            gr = [g0r + n * er for n in range(n_top + 1)]
+            w = [to_mpfr(v) if v is not None else None for v in vals]
+            if n_a is not None:
+                for n in range(n_a + 1, n_st):
+                    w[n] = _G_scalar(w[n - 1], gr[n], zr, ops)[0]
+            for n in range(n_b, n_st, -1):
+                w[n - 1] = _Ginv_scalar(w[n], gr[n], zr, ops)
+        with mpmath.workdps(digits):
+            out = np.array([+to_mpf(v) for v in w[:n_last + 1]], dtype=object)
+    if return_info:
+        info = dict(n_forward_start=n_a, n_st=n_st, n_backward_start=n_b,
+                    gamma_forward_start=None if n_a is None else float(gam[n_a]),
+                    gamma_backward_start=float(gam[n_b]))
+        return out, info
+    return out

@@ -1,0 +1,91 @@
+"""Mouth-pressure profiles γ_n (§3, §4, §5.3).
+
+* linear ramp ``γ_n = γ_0 + nε`` (Eq. dynsys_ppAR);
+* interrupted ramp (Eq. Gamma_prof): ``γ_n = γ_0 + nε`` for ``n <= M`` and
+  ``γ_M`` afterwards, implemented as ``γ_n = min(γ_0 + nε, γ_M)`` so that
+  ``M = floor((γ_M - γ_0)/ε)`` is the last step of the ramp;
+* noise: a uniform random variable of standard deviation σ (so of
+  half-width ``sqrt(3)σ``) added to every γ_n, as in §5.3.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._numeric import check_n_iter, check_positive, check_range, check_sigma
+
+__all__ = ["ramp_profile", "interruption_index", "uniform_noise"]
+
+
+def interruption_index(eps, gamma0, gamma_M):
+    """Index ``M`` of the last ramp step of Eq. (Gamma_prof).
+
+    ``M = floor((γ_M - γ_0)/ε)`` (with a 1e-9 tolerance so that exact
+    multiples are not lost to rounding).
+
+    Parameters
+    ----------
+    eps : float
+        Ramp rate ε > 0.
+    gamma0 : float
+        Initial mouth pressure γ_0.
+    gamma_M : float
+        Final mouth pressure γ_M >= γ_0.
+
+    Returns
+    -------
+    int
+    """
+    check_positive("eps", eps)
+    check_range("gamma_M", gamma_M, float(gamma0), 1.0)
+    return int(math.floor((float(gamma_M) - float(gamma0)) / float(eps) + 1e-9))
+
+
+def ramp_profile(eps, gamma0, n_iter, gamma_M=None):
+    """Nominal γ_n, n = 0..n_iter, of a linear or interrupted ramp.
+
+    Parameters
+    ----------
+    eps : float
+        Ramp rate ε > 0 (increment of γ per round trip).
+    gamma0 : float
+        γ_0, in [0, 1].
+    n_iter : int
+        Number of iterations (the profile has ``n_iter + 1`` values).
+    gamma_M : float, optional
+        Plateau value of an interrupted ramp (Eq. Gamma_prof), in [γ_0, 1].
+
+    Returns
+    -------
+    ndarray of float64, shape (n_iter + 1,)
+    """
+    check_positive("eps", eps)
+    check_range("gamma0", gamma0, 0.0, 1.0)
+    check_n_iter(n_iter)
+    g = gamma0 + eps * np.arange(n_iter + 1, dtype=float)
+    if gamma_M is not None:
+        check_range("gamma_M", gamma_M, float(gamma0), 1.0)
+        g = np.minimum(g, gamma_M)
+    return g
+
+
+def uniform_noise(sigma, size, seed=None):
+    """Uniform noise of standard deviation σ: ``U(-sqrt(3)σ, sqrt(3)σ)``.
+
+    Parameters
+    ----------
+    sigma : float
+        Standard deviation σ >= 0.
+    size : int or tuple
+        Shape of the sample.
+    seed : int or numpy Generator, optional
+
+    Returns
+    -------
+    ndarray of float64
+    """
+    check_sigma(sigma)
+    rng = np.random.default_rng(seed)
+    half = math.sqrt(3.0) * float(sigma)
+    return rng.uniform(-half, half, size=size)
