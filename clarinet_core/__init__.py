@@ -6,3 +6,13 @@ from .model import F, G, G_inverse, dG
 from .fixed_point import (GAMMA_ST, gamma_st, gamma_ss, fixed_point, dG_fixed,
                           d2G_fixed, two_state_amplitude, two_state_x,
                           static_bifurcation)
+from .profiles import ramp_profile, interruption_index, uniform_noise
+from .simulation import simulate, simulate_ensemble, iterate_constant
+from .invariant import (perturbation_terms, perturbation_taylor,
+                        invariant_curve, invariant_curve_grid)
+from .envelope import (I_tilde, I_tilde_quadratic, I_integral, log_w_tilde,
+                       w_tilde, log_w_min, w_min, n_perturbation_terms, log_A,
+                       log_B_integral, log_B_simplified, log_B_erf,
+                       log_K_constant, dynamic_threshold)
+from .recipe import (Prediction, predict_envelope, reference_curve,
+                     actual_envelope, threshold_iteration)

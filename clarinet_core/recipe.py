@@ -1,0 +1,222 @@
+"""The interrupted-ramp recipe (§4, Fig. algo) and the "actual envelope" (§5).
+
+:func:`predict_envelope` follows the flowchart of Fig. (algo):
+
+1. ``N_lin`` explicit iterations of the map until ``|w_n| < ε`` and
+   ``γ_n > γ_ss`` (§4.1, Eq. 10);
+2. growing phase ``N_lin <= n <= M``: ``w̃⁻`` from Eq. (WfunctionPl), or
+   Eq. (rec-noise) when noise or limited precision dominates; both are
+   combined as ``sqrt(A + B)`` in the spirit of Eq. (2);
+3. at ``n = M`` the reference changes from φ_ε to x*(γ_M): ``w⁺_M`` from
+   Eq. (14), or Eq. (141) when ``w̃⁻(γ_M) ≪ |φ_ε(γ_M) - x*(γ_M)|``;
+4. static phase ``n > M``: ``w̃⁺_n = |w⁺_M| |G'(x*(γ_M))|^{n-M}`` (Eq. 1).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mpmath
+import numpy as np
+
+from ._numeric import (check_digits, check_positive, check_range, check_sigma,
+                       check_zeta)
+from .envelope import I_tilde, W_MACRO
+from .fixed_point import GAMMA_ST, dG_fixed, fixed_point, gamma_ss
+from .invariant import invariant_curve, invariant_curve_grid
+from .profiles import interruption_index, ramp_profile
+from .simulation import simulate
+
+__all__ = ["Prediction", "predict_envelope", "reference_curve",
+           "actual_envelope", "threshold_iteration", "EQ141_RATIO"]
+
+#: w̃⁻(γ_M) < EQ141_RATIO |φ - x*| counts as "≪" (Eq. 141 instead of Eq. 14)
+EQ141_RATIO = 0.1
+
+
+@dataclass
+class Prediction:
+    """Result of :func:`predict_envelope`.
+
+    Attributes
+    ----------
+    n, gamma : ndarray
+        Iteration numbers 0..N and nominal γ_n.
+    log_w : ndarray
+        Natural log of the predicted envelope (explicit |w_n| for n < N_lin).
+    N_lin, M : int
+        Explicit iterations and interruption index.
+    growing_branch : str
+        ``"WfunctionPl"`` or ``"rec-noise"`` (which term dominates at γ_M).
+    static_branch : str
+        ``"eq14"`` or ``"eq141"``.
+    log_w_minus_M, gap_M, w_plus_M : float
+        ln w̃⁻(γ_M), φ_ε(γ_M) - x*(γ_M), and w⁺_M.
+    sigma_eff : float
+        Noise level used in Eq. (rec-noise): max(σ, precision).
+    """
+    n: np.ndarray
+    gamma: np.ndarray
+    log_w: np.ndarray
+    N_lin: int
+    M: int
+    growing_branch: str
+    static_branch: str
+    log_w_minus_M: float
+    gap_M: float
+    w_plus_M: float
+    sigma_eff: float
+    explicit: np.ndarray = field(repr=False, default=None)
+
+    @property
+    def log10_w(self):
+        return self.log_w / math.log(10)
+
+
+def _logaddexp(a, b):
+    return np.logaddexp(a, b)
+
+
+def predict_envelope(zeta, eps, gamma0, x0, gamma_M, sigma=0.0, n_iter=None,
+                     digits=None, order=8, n_after=80):
+    """Predicted envelope of an interrupted ramp (§4, Fig. algo).
+
+    Parameters
+    ----------
+    zeta : float
+        ζ in (0, 1).
+    eps : float
+        ε > 0.
+    gamma0 : float
+        γ_0 in (0, γ_M).
+    x0 : float
+        Initial x_0.
+    gamma_M : float
+        Plateau γ_M in (γ_st, 1 - ε].
+    sigma : float
+        Noise level (0: deterministic).
+    n_iter : int, optional
+        Last iteration (default ``M + n_after``).
+    digits : int, optional
+        Precision of the explicit iterations and of the modelled system;
+        ``10**-digits`` acts as noise in Eq. (rec-noise).  None: float64.
+    order : int
+        Terms of the invariant-curve series (the article uses 8).
+
+    Returns
+    -------
+    Prediction
+    """
+    check_zeta(zeta)
+    check_positive("eps", eps)
+    check_sigma(sigma)
+    digits = check_digits(digits)
+    e, z = float(eps), float(zeta)
+    check_range("gamma_M", gamma_M, GAMMA_ST, 1.0 - e, lo_open=True)
+    check_range("gamma0", gamma0, 0.0, float(gamma_M), lo_open=True)
+    M = interruption_index(e, gamma0, gamma_M)
+    N = M + n_after if n_iter is None else int(n_iter)
+    if N <= M:
+        raise ValueError(f"n_iter = {N} must exceed M = {M}")
+    gam = ramp_profile(e, gamma0, N, gamma_M)
+    # 1. explicit iterations, until |w_n| < ε beyond γ_ss
+    g_sim, x = simulate(z, e, gamma0, x0, M, digits=digits)
+    x = np.array([float(v) for v in x]) if digits else x
+    phi = np.asarray(invariant_curve(gam[:M + 1], z, e, order), float)
+    w_exp = np.abs(x - phi)
+    g_ss = float(gamma_ss(z))
+    ok = np.nonzero((w_exp < e) & (gam[:M + 1] > g_ss))[0]
+    N_lin = int(ok[0]) if ok.size else M
+    log_w = np.empty(N + 1)
+    explicit = np.zeros(N + 1, bool)
+    explicit[:N_lin] = True
+    with np.errstate(divide="ignore"):
+        log_w[:N_lin] = np.log(w_exp[:N_lin])
+    # 2. growing phase
+    a = 10.0 ** (-digits) if digits else 2.0 ** -52
+    sig = max(float(sigma), a)
+    nn = np.arange(N_lin, M + 1)
+    It = np.asarray(I_tilde(gam[nn] + e, z))
+    with np.errstate(divide="ignore"):
+        log_det = math.log(max(w_exp[N_lin], 1e-300)) + (It - float(I_tilde(gam[N_lin] + e, z))) / e
+    log_noise = (math.log(sig) + 0.25 * math.log(math.pi / (3 * math.sqrt(3) * z * e))
+                 + It / e)                                     # Eq. rec-noise
+    log_noise = np.where(gam[nn] >= GAMMA_ST, log_noise, math.log(sig))
+    log_w[N_lin:M + 1] = 0.5 * _logaddexp(2 * log_det, 2 * log_noise)
+    growing = "WfunctionPl" if log_det[-1] >= log_noise[-1] else "rec-noise"
+    # 3. change of reference at n = M
+    lwm = float(log_w[M])
+    gap = float(invariant_curve(float(gamma_M), z, e, order) - fixed_point(float(gamma_M), z))
+    if lwm < math.log(EQ141_RATIO * abs(gap)):
+        branch, wp = "eq141", abs(gap)                         # Eq. 141
+    else:
+        branch, wp = "eq14", abs(math.exp(lwm) + gap)          # Eq. 14
+    # 4. static phase, Eq. 1
+    lg = math.log(abs(float(dG_fixed(float(gamma_M), z))))
+    k = np.arange(1, N - M + 1)
+    log_w[M + 1:] = math.log(wp) + k * lg
+    return Prediction(n=np.arange(N + 1), gamma=gam, log_w=log_w, N_lin=N_lin,
+                      M=M, growing_branch=growing, static_branch=branch,
+                      log_w_minus_M=lwm, gap_M=gap, w_plus_M=wp,
+                      sigma_eff=sig, explicit=explicit)
+
+
+def reference_curve(zeta, eps, gamma0, n_iter, gamma_M=None, method="series",
+                    order=8, digits=None):
+    """Reference of the "actual envelope": φ_ε(γ_n) for n <= M, x*(γ_M) after.
+
+    Parameters
+    ----------
+    method : {"series", "accurate"}
+        ``"series"``: the perturbation series of ``order`` terms (the article's
+        choice, 8 terms); ``"accurate"``: :func:`invariant_curve_grid` at
+        ``digits`` (the invariant orbit to working precision).
+
+    Returns
+    -------
+    ndarray (n_iter + 1,)
+        float64, or mpmath numbers when ``method="accurate"`` and ``digits``.
+    """
+    check_zeta(zeta)
+    gam = ramp_profile(eps, gamma0, n_iter, gamma_M)
+    M = n_iter if gamma_M is None else min(interruption_index(eps, gamma0, gamma_M), n_iter)
+    if method == "series":
+        ref = np.asarray(invariant_curve(gam, zeta, eps, order), float)
+    elif method == "accurate":
+        ref = invariant_curve_grid(zeta, eps, gamma0, max(M, 1), digits=digits,
+                                   order=order)
+        if digits:
+            ref = np.concatenate([ref[:M + 1], np.empty(n_iter - M, dtype=object)])
+        else:
+            ref = np.concatenate([ref[:M + 1], np.empty(n_iter - M)])
+    else:
+        raise ValueError(f"method = {method!r} must be 'series' or 'accurate'")
+    if gamma_M is not None and M < n_iter:
+        xs = fixed_point(mpmath.mpf(gamma_M) if ref.dtype == object else float(gamma_M), zeta)
+        ref[M + 1:] = xs
+    return ref
+
+
+def actual_envelope(x, ref):
+    """|w_n| = |x_n - reference_n| as float64, computed at the precision of x.
+
+    Returns
+    -------
+    ndarray of float64 (may contain 0 where x equals the reference exactly)
+    """
+    if np.asarray(x).dtype == object or np.asarray(ref).dtype == object:
+        return np.array([float(abs(mpmath.mpf(a) - mpmath.mpf(b))) for a, b in zip(x, ref)])
+    return np.abs(np.asarray(x, float) - np.asarray(ref, float))
+
+
+def threshold_iteration(w, level=W_MACRO, start=0):
+    """First n >= start where |w_n| exceeds ``level`` (the observed threshold).
+
+    Returns
+    -------
+    int or None
+        None if the level is never reached.
+    """
+    w = np.asarray(w)
+    idx = np.nonzero(w[start:] > level)[0]
+    return int(idx[0]) + start if idx.size else None
