@@ -1,0 +1,69 @@
+"""Hear the attack: the simulated transient rendered as sound.
+
+The mouthpiece pressure is ``p_n = x_n + y_n = x_n - x_{n-1}`` (Eq. 3 with
+``y_n = -x_{n-1}``).  Each iterate lasts one round trip ``τ = 2l/c`` of the
+resonator.  We assume a cylindrical resonator of length ``l = 0.58 m``
+(the effective length of a B♭ clarinet's lowest register) and
+``c = 343 m/s``: τ = 3.38 ms, and the two-state square wave has period 2τ,
+i.e. 148 Hz (about D3, the clarinet's written low E).  The lossless Raman
+model has no high-frequency losses, so the wave is an ideal square wave; a
+one-pole low-pass filter at ``cutoff`` Hz softens it for listening (set
+``cutoff=None`` for the raw model).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._numeric import check_positive
+
+__all__ = ["LENGTH_M", "SOUND_SPEED", "round_trip_time", "pressure_signal",
+           "render_pressure", "audio_player"]
+
+#: assumed resonator length (m)
+LENGTH_M = 0.58
+#: speed of sound (m/s)
+SOUND_SPEED = 343.0
+
+
+def round_trip_time(length=LENGTH_M, c=SOUND_SPEED):
+    """τ = 2l/c in seconds."""
+    check_positive("length", length)
+    check_positive("c", c)
+    return 2.0 * length / c
+
+
+def pressure_signal(x):
+    """p_n = x_n - x_{n-1} (mouthpiece pressure), float64, length len(x) - 1."""
+    x = np.array([float(v) for v in x]) if np.asarray(x).dtype == object else np.asarray(x, float)
+    return x[1:] - x[:-1]
+
+
+def render_pressure(x, rate=22050, length=LENGTH_M, c=SOUND_SPEED,
+                    cutoff=3000.0, peak=0.9):
+    """Waveform sampled at ``rate`` Hz: p_n held for one round trip each.
+
+    Returns
+    -------
+    ndarray of float64 in [-peak, peak]
+    """
+    check_positive("rate", rate)
+    p = pressure_signal(x)
+    tau = round_trip_time(length, c)
+    n_samples = int(len(p) * tau * rate)
+    idx = np.minimum((np.arange(n_samples) / (tau * rate)).astype(int), len(p) - 1)
+    s = p[idx]
+    if cutoff:
+        a = math.exp(-2 * math.pi * cutoff / rate)
+        from scipy.signal import lfilter
+        s = lfilter([1 - a], [1, -a], s)
+    m = np.max(np.abs(s)) if s.size else 0.0
+    return s * (peak / m) if m > 0 else s
+
+
+def audio_player(x, rate=22050, **kwargs):
+    """An IPython ``Audio`` player of the attack (embedded WAV, no autoplay)."""
+    from IPython.display import Audio
+    return Audio(render_pressure(x, rate=rate, **kwargs), rate=rate,
+                 normalize=False)

@@ -1,0 +1,157 @@
+"""Interactive explorers: ipywidgets sliders over the figure functions.
+
+Every chapter shows a static figure (a plain matplotlib PNG in the HTML) and,
+below it, an explorer that calls *the same* figure function with the values
+of sliders.  Slider ranges stay inside the valid domain of each parameter.
+
+The update path is :func:`render_png`: call the figure function, rasterise
+it to PNG and show it in an ``Image`` widget, so that the picture visibly
+changes when a slider moves (and can be timed by the benchmark script).
+"""
+from __future__ import annotations
+
+import io
+import time
+
+import matplotlib
+import matplotlib.pyplot as plt
+
+__all__ = ["render_png", "explorer", "zeta_slider", "eps_slider",
+           "gamma_M_slider", "sigma_slider", "gamma0_slider", "x0_slider",
+           "digits_slider", "gamma_slider", "timed_update"]
+
+
+def render_png(fig_func, dpi=80, **kwargs):
+    """Draw ``fig_func(**kwargs)`` and return the PNG bytes (figure closed)."""
+    fig = fig_func(**kwargs)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def timed_update(fig_func, **kwargs):
+    """Seconds taken by one explorer update (figure + PNG), for benchmarks."""
+    t0 = time.perf_counter()
+    render_png(fig_func, **kwargs)
+    return time.perf_counter() - t0
+
+
+def explorer(fig_func, sliders, fixed=None, dpi=80, extra=None):
+    """Build an explorer: sliders above an image of ``fig_func(**values)``.
+
+    Parameters
+    ----------
+    fig_func : callable
+        A figure function of :mod:`clarinet_core.figures` returning a
+        matplotlib Figure.
+    sliders : dict
+        ``{keyword: ipywidgets slider}``.
+    fixed : dict, optional
+        Keyword arguments passed unchanged.
+    dpi : int
+        Resolution of the image.
+    extra : callable, optional
+        ``extra(**values)`` returning a widget or HTML string shown below
+        the image (e.g. an audio player or computed numbers).
+
+    Returns
+    -------
+    ipywidgets.VBox
+    """
+    import ipywidgets as widgets
+
+    fixed = dict(fixed or {})
+    image = widgets.Image(format="png")
+    status = widgets.HTML()
+    below = widgets.Output()
+
+    def update(change=None):
+        values = {k: s.value for k, s in sliders.items()}
+        try:
+            t0 = time.perf_counter()
+            image.value = render_png(fig_func, dpi=dpi, **fixed, **values)
+            status.value = (f"<small>updated in {1000 * (time.perf_counter() - t0):.0f} ms"
+                            "</small>")
+        except ValueError as exc:          # out-of-domain combination
+            status.value = f"<b style='color:#b00'>{exc}</b>"
+        if extra is not None:
+            below.clear_output(wait=True)
+            with below:
+                from IPython.display import display
+                try:
+                    display(extra(**fixed, **values))
+                except ValueError as exc:
+                    print(exc)
+
+    for s in sliders.values():
+        s.observe(update, names="value")
+    update()
+    box = widgets.VBox([widgets.HBox(list(sliders.values())[:3]),
+                        widgets.HBox(list(sliders.values())[3:]),
+                        image, status, below])
+    return box
+
+
+# --------------------------------------------------------------------------
+# sliders with valid ranges
+# --------------------------------------------------------------------------
+_STYLE = {"description_width": "initial"}
+
+
+def _float(desc, value, lo, hi, step, fmt=".3f", continuous=False):
+    import ipywidgets as widgets
+    return widgets.FloatSlider(value=value, min=lo, max=hi, step=step,
+                               description=desc, readout_format=fmt,
+                               continuous_update=continuous, style=_STYLE)
+
+
+def _log(desc, value, lo_exp, hi_exp, step=0.05, fmt=".2e"):
+    import ipywidgets as widgets
+    return widgets.FloatLogSlider(value=value, base=10, min=lo_exp, max=hi_exp,
+                                  step=step, description=desc,
+                                  readout_format=fmt, continuous_update=False,
+                                  style=_STYLE)
+
+
+def zeta_slider(value=0.5):
+    """ζ in [0.05, 0.95] (valid domain (0, 1))."""
+    return _float("ζ", value, 0.05, 0.95, 0.01, ".2f")
+
+
+def eps_slider(value=1e-2, lo_exp=-3.3, hi_exp=-1.0):
+    """ε on a log scale, default range [5e-4, 0.1]."""
+    return _log("ε", value, lo_exp, hi_exp)
+
+
+def gamma_M_slider(value=0.6, lo=0.34, hi=0.95):
+    """γ_M in [0.34, 0.95] (the plateau must lie above γ_st = 1/3)."""
+    return _float("γ_M", value, lo, hi, 0.01, ".2f")
+
+
+def sigma_slider(value=1e-4, lo_exp=-12, hi_exp=-2):
+    """σ on a log scale in [1e-12, 1e-2]."""
+    return _log("σ", value, lo_exp, hi_exp, step=0.25)
+
+
+def gamma0_slider(value=0.1, lo=1e-4, hi=0.3):
+    """γ_0 in [1e-4, 0.3] (below the static threshold)."""
+    return _float("γ₀", value, lo, hi, 0.0001 if lo < 0.01 else 0.01, ".4f")
+
+
+def x0_slider(value=0.5, lo=-0.5, hi=0.5):
+    """x_0 in [-0.5, 0.5]."""
+    return _float("x₀", value, lo, hi, 0.01, ".2f")
+
+
+def gamma_slider(value=0.42, lo=0.01, hi=0.99, desc="γ"):
+    """A constant γ in [0.01, 0.99]."""
+    return _float(desc, value, lo, hi, 0.01, ".2f")
+
+
+def digits_slider(value=60, lo=5, hi=250):
+    """Working precision in decimal digits, in [5, 250]."""
+    import ipywidgets as widgets
+    return widgets.IntSlider(value=value, min=lo, max=hi, step=5,
+                             description="digits", continuous_update=False,
+                             style=_STYLE)
