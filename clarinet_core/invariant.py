@@ -220,8 +220,21 @@ def series_error_estimate(gamma, zeta, eps, order=8):
     return np.abs(np.asarray(terms[-1], dtype=float)) * float(eps) ** order
 
 
+def _optimal_truncation(gamma, zeta, eps, max_order):
+    """For each γ: (k, |ε^k φ_k|) with k the smallest term's index (1..max_order).
+
+    Summing the terms below k is the optimal truncation of the asymptotic
+    series; the smallest term estimates its error.
+    """
+    terms = np.abs(np.array(perturbation_terms(np.atleast_1d(gamma), zeta,
+                                               max_order), dtype=float))
+    mags = terms * float(eps) ** np.arange(max_order + 1)[:, None]
+    k = 1 + np.argmin(mags[1:], axis=0)
+    return k, mags[k, np.arange(mags.shape[1])]
+
+
 def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
-                         gamma_cap=0.99, return_info=False):
+                         gamma_cap=0.99, return_info=False, max_order=30):
     """Invariant curve on the grid γ_n = γ_0 + nε, n = 0..n_last, to working precision.
 
     The grid orbit φ_n = G(φ_{n-1}, γ_n) is computed by a forward sweep in
@@ -230,8 +243,12 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
     The backward sweep starts beyond ``n_last`` (the ramp is extended up to
     ``gamma_cap``) so that the series error at its start is damped by
     ``Π 1/|G'|``; the forward sweep starts at the grid point that minimises
-    ``|ε^K φ_K| Π|G'|`` (the estimated error reaching γ_st).  Below that
-    start point the series value is used.
+    the estimated error reaching γ_st, ``|ε^k φ_k| Π|G'|``, where the
+    series is optimally truncated before its smallest term ``k <= max_order``
+    (it is asymptotic).  Below that start point the ``order``-term series
+    is used.  The two sweeps are different orbits where they meet (at γ_st,
+    where neither damps errors); their gap there is the accuracy limit and
+    is reported in ``info["junction_gap"]``.
 
     Parameters
     ----------
@@ -246,7 +263,9 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
     digits : int, optional
         Working precision in decimal digits (None: float64).
     order : int
-        Order of the series used at the start points.
+        Order of the series used below the forward start point.
+    max_order : int
+        Highest order tried at the two start points.
     gamma_cap : float
         Largest γ used when extending the ramp for the backward sweep.
     return_info : bool
@@ -281,11 +300,14 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
         n_b = min(n_b, n_top)
     # ---- forward start: minimise log(series error) + damping to n_st
     valid = np.nonzero(gam[:n_st] > 1e-3)[0]
-    n_a = None
+    n_a, k_a = None, order
     if valid.size:
-        err = np.log(series_error_estimate(gam[valid], z, e, order) + 1e-300)
+        ks, errs = _optimal_truncation(gam[valid], z, e, max_order)
+        err = np.log(errs + 1e-300)
         damp = np.array([logdG[k + 1:n_st].sum() for k in valid])
-        n_a = int(valid[np.argmin(err + damp)])
+        best = int(np.argmin(err + damp))
+        n_a, k_a = int(valid[best]), int(ks[best]) - 1
+    k_b = int(_optimal_truncation(gam[n_b], z, e, max_order)[0][0]) - 1
     # ---- sweeps
     if digits is None:
         ops = MATH_OPS
@@ -295,10 +317,14 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
         good = gam > 0
         phi[good] = invariant_curve(gam[good], z, e, order)
         if n_a is not None:
+            phi[n_a] = invariant_curve(gam[n_a], z, e, k_a)
+        phi[n_b] = invariant_curve(gam[n_b], z, e, k_b)
+        if n_a is not None:
             for n in range(n_a + 1, n_st):
                 phi[n] = _G_scalar(phi[n - 1], gam[n], z, ops)[0]
         for n in range(n_b, n_st, -1):
             phi[n - 1] = _Ginv_scalar(phi[n], gam[n], z, ops)
+        gap = abs(phi[n_st] - _G_scalar(phi[n_st - 1], gam[n_st], z, ops)[0]) if n_st > 0 else 0.0
         out = phi[:n_last + 1]
         if np.isnan(out).any():
             raise ValueError("the invariant curve is undefined at γ = 0; "
@@ -306,11 +332,13 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
     else:
         bits = digits_to_bits(digits)
         with mpmath.workdps(digits + 5):
-            mz, me, mg0 = mpmath.mpf(zeta), mpmath.mpf(eps), mpmath.mpf(gamma0)
+            # floats are read as their decimal repr, as in simulate()
+            mz, me, mg0 = (mpmath.mpf(str(v)) for v in (zeta, eps, gamma0))
             gm = [mg0 + n * me for n in range(n_top + 1)]
 
             def series_at(n):
-                return invariant_curve(gm[n], mz, me, order)
+                k = k_a if n == n_a else (k_b if n == n_b else order)
+                return invariant_curve(gm[n], mz, me, k)
             vals = [None] * (n_top + 1)
             for n in range(0, n_top + 1):
                 if (n_a is not None and n < n_a) or n in (n_a, n_b):
@@ -321,7 +349,7 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
             if n_a is None:
                 for n in range(0, n_st):
                     vals[n] = series_at(n)
-        with gmpy2.local_context(gmpy2.context(), precision=bits + 16):
+        with gmpy2.context(gmpy2.get_context(), precision=bits + 16):
             ops = gmpy2_ops()
             zr = gmpy2.mpfr(str(zeta))
             g0r, er = gmpy2.mpfr(str(gamma0)), gmpy2.mpfr(str(eps))
@@ -332,11 +360,14 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
                     w[n] = _G_scalar(w[n - 1], gr[n], zr, ops)[0]
             for n in range(n_b, n_st, -1):
                 w[n - 1] = _Ginv_scalar(w[n], gr[n], zr, ops)
+            gap = float(abs(w[n_st] - _G_scalar(w[n_st - 1], gr[n_st], zr, ops)[0])) if n_st > 0 else 0.0
         with mpmath.workdps(digits):
             out = np.array([+to_mpf(v) for v in w[:n_last + 1]], dtype=object)
     if return_info:
         info = dict(n_forward_start=n_a, n_st=n_st, n_backward_start=n_b,
                     gamma_forward_start=None if n_a is None else float(gam[n_a]),
-                    gamma_backward_start=float(gam[n_b]))
+                    gamma_backward_start=float(gam[n_b]),
+                    order_forward_start=k_a, order_backward_start=k_b,
+                    junction_gap=float(gap))
         return out, info
     return out

@@ -92,7 +92,7 @@ def simulate(zeta, eps, gamma0, x0, n_iter, gamma_M=None, sigma=0.0,
             x[n] = xn
         return g_nom, x
     bits = digits_to_bits(digits)
-    with gmpy2.local_context(gmpy2.context(), precision=bits + GUARD_BITS):
+    with gmpy2.context(gmpy2.get_context(), precision=bits + GUARD_BITS):
         ops = gmpy2_ops()
         z = to_mpfr(mpmath.mpf(zeta)) if isinstance(zeta, mpmath.mpf) else gmpy2.mpfr(str(zeta))
         g0 = gmpy2.mpfr(str(gamma0)) if not isinstance(gamma0, mpmath.mpf) else to_mpfr(gamma0)

@@ -1,0 +1,32 @@
+"""Tests of clarinet_core.profiles (Eqs. dynsys_ppAR, Gamma_prof, §5.3 noise)."""
+import math
+
+import numpy as np
+import pytest
+
+import clarinet_core as cc
+
+
+def test_linear_ramp():
+    g = cc.ramp_profile(0.01, 0.1, 5)
+    np.testing.assert_allclose(g, 0.1 + 0.01 * np.arange(6))
+
+
+def test_interrupted_ramp_stops_at_gamma_M():
+    # Eq. Gamma_prof: εn + γ0 for n <= M, γ_M afterwards; M = floor((γ_M-γ0)/ε)
+    g = cc.ramp_profile(0.01, 1e-4, 100, gamma_M=0.6)
+    M = cc.interruption_index(0.01, 1e-4, 0.6)
+    assert M == 59
+    assert g[M] == pytest.approx(1e-4 + 0.59)
+    assert np.all(g[M + 1:] == 0.6)
+
+
+def test_uniform_noise_standard_deviation():
+    # U(-√3σ, √3σ) has standard deviation σ
+    xi = cc.uniform_noise(1e-4, 200_000, seed=1)
+    assert xi.std() == pytest.approx(1e-4, rel=0.01)
+    assert np.abs(xi).max() <= math.sqrt(3) * 1e-4
+
+
+def test_noise_is_seeded():
+    np.testing.assert_array_equal(cc.uniform_noise(1, 10, seed=3), cc.uniform_noise(1, 10, seed=3))

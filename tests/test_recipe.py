@@ -1,0 +1,65 @@
+"""Tests of clarinet_core.recipe (§4, Fig. algo)."""
+import math
+
+import numpy as np
+import pytest
+
+import clarinet_core as cc
+
+
+@pytest.fixture(scope="module")
+def sim06():
+    return cc.predict_envelope(0.5, 0.01, 1e-4, 0.5, 0.6, digits=40)
+
+
+def test_sim06_uses_eq141(sim06):
+    # §5.1: w̃⁻(γ_M) ≪ |x* - φ|, so w⁺_M from Eq. 141
+    assert sim06.static_branch == "eq141"
+    assert sim06.w_plus_M == pytest.approx(abs(sim06.gap_M))
+
+
+def test_sim06_explicit_iterations_few(sim06):
+    # §4.1: "usually less than 5" explicit iterations; article's §5.1 uses 6
+    assert 3 <= sim06.N_lin <= 6
+    assert sim06.gamma[sim06.N_lin] > cc.gamma_ss(0.5)
+
+
+def test_static_phase_is_geometric(sim06):
+    # Eq. 1: log w̃⁺ grows by ln|G'(x*(γ_M))| per iteration
+    d = np.diff(sim06.log_w[sim06.M + 1:])
+    np.testing.assert_allclose(d, math.log(abs(cc.dG_fixed(0.6, 0.5))), rtol=1e-12)
+
+
+def test_growing_phase_is_eq_WfunctionPl(sim06):
+    p = sim06
+    n = np.arange(p.N_lin, p.M + 1)
+    ref = (p.log_w[p.N_lin] + (cc.I_tilde(p.gamma[n] + 0.01, 0.5) - cc.I_tilde(p.gamma[p.N_lin] + 0.01, 0.5)) / 0.01)
+    np.testing.assert_allclose(p.log_w[n], ref, atol=1e-9)
+
+
+def test_sim09_uses_eq14():
+    # §5.2: w̃⁻(γ_M) larger than |φ - x*|, Eq. 14
+    p = cc.predict_envelope(0.5, 0.005, 1e-4, 0.5, 0.9, digits=40)
+    assert p.static_branch == "eq14"
+
+
+def test_noise_branch_when_sigma_dominates():
+    p = cc.predict_envelope(0.5, 0.01, 0.1, 0.5, 0.6, sigma=1e-4)
+    assert p.growing_branch == "rec-noise"
+
+
+def test_prediction_follows_simulation_sim06():
+    # the predicted envelope tracks the actual one for N_lin < n < M; it runs
+    # ahead of it ("slightly in advance", §5.1) by ~1 decade at most (measured 1.05)
+    p = cc.predict_envelope(0.5, 0.01, 1e-4, 0.5, 0.6, digits=40)
+    g, x = cc.simulate(0.5, 0.01, 1e-4, 0.5, p.n[-1], gamma_M=0.6, digits=40)
+    ref = cc.reference_curve(0.5, 0.01, 1e-4, p.n[-1], gamma_M=0.6)
+    w = cc.actual_envelope(x, ref)
+    sl = slice(p.N_lin + 2, p.M)
+    d = p.log10_w[sl] - np.log10(w[sl])
+    assert d.max() < 1.5 and np.median(d) > 0
+
+
+def test_threshold_iteration():
+    assert cc.threshold_iteration([0, 0.05, 0.2, 0.01], 0.1) == 2
+    assert cc.threshold_iteration([0, 0.05], 0.1) is None
