@@ -153,21 +153,22 @@ def _G_array(x, gamma, zeta):
     X = np.clip(_newton(X, zeta, -1.0, -zeta, e), 0.0, 1.0)
     p_open = gamma - X * X
     u_open = zeta * (1 - X * X) * X
-    # reverse-flow branch
-    er = np.maximum(c - gamma, 0.0)
-    a, b, d = 1 / zeta, 1.0, -er / zeta
-    pp = b - a * a / 3
-    qq = 2 * a ** 3 / 27 - a * b / 3 + d
-    disc = qq * qq / 4 + pp ** 3 / 27
-    with np.errstate(invalid="ignore"):
-        Xc = _cardano_root(a, b, d, ops)
-        Xt = _trig_root(a, b, d, 0, ops)
-    Xr = np.where(disc >= 0, Xc, Xt)
-    Xr = np.maximum(_newton(Xr, zeta, 1.0, zeta, -er), 0.0)
-    p_rev = gamma + Xr * Xr
-    u_rev = -zeta * (1 + Xr * Xr) * Xr
-    p = np.where(closed, c, np.where(rev, p_rev, p_open))
-    u = np.where(closed, 0.0, np.where(rev, u_rev, u_open))
+    p = np.where(closed, c, p_open)
+    u = np.where(closed, 0.0, u_open)
+    if rev.any():
+        # reverse-flow branch, only on the lanes that need it
+        zr, er = zeta[rev], c[rev] - gamma[rev]
+        a, b, d = 1 / zr, 1.0, -er / zr
+        pp = b - a * a / 3
+        qq = 2 * a ** 3 / 27 - a * b / 3 + d
+        disc = qq * qq / 4 + pp ** 3 / 27
+        with np.errstate(invalid="ignore"):
+            Xc = _cardano_root(a, b, d, ops)
+            Xt = _trig_root(a, b, d, 0, ops)
+        Xr = np.where(disc >= 0, Xc, Xt)
+        Xr = np.maximum(_newton(Xr, zr, 1.0, zr, -er), 0.0)
+        p[rev] = gamma[rev] + Xr * Xr
+        u[rev] = -zr * (1 + Xr * Xr) * Xr
     return (p + u) / 2, p
 
 
