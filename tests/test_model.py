@@ -114,12 +114,18 @@ def test_property_float64_and_mpmath_agree(x, g, z):
     assert abs(cc.G(x, g, z) - float(ref)) < 1e-12
 
 
-@settings(max_examples=100, deadline=None)
-@given(g=st.floats(0.05, 1, **finite), z=st.floats(0.02, 0.98, **finite),
-       a=st.floats(0, 1, **finite), b=st.floats(0, 1, **finite))
-def test_property_G_decreasing_where_Fprime_above_minus_one(g, z, a, b):
-    # G' = (F'+1)/(F'-1) < 0 where Δp = γ - p > γ_ss(ζ): G decreasing there.
-    # On the closed-reed side x_{n-1} > (1-γ)/2 is on that branch; take two such x.
-    x1, x2 = sorted([(1 - g) / 2 + a, (1 - g) / 2 + b])
-    if x2 - x1 > 1e-9:
-        assert cc.G(x2, g, z) < cc.G(x1, g, z)
+@settings(max_examples=300, deadline=None)
+@given(x=st.floats(-1, 1, **finite), g=st.floats(0.05, 1, **finite),
+       z=st.floats(0.05, 0.95, **finite))
+def test_property_G_monotone_on_each_side_of_the_superstable_pressure(x, g, z):
+    # G' = (F'+1)/(F'-1) changes sign only where Δp = γ - p equals γ_ss(ζ)
+    # (F' = -1): G decreases for Δp > γ_ss and increases for 0 < Δp < γ_ss.
+    # Checked with finite differences of the closed form.
+    delta = g - pressure_from_x(x, g, z)
+    gss = cc.gamma_ss(z)
+    h = 1e-7
+    slope = cc.G(x + h, g, z) - cc.G(x - h, g, z)
+    if delta > gss + 1e-3:
+        assert slope < 0
+    elif 1e-3 < delta < gss - 1e-3:
+        assert slope > 0

@@ -1,0 +1,32 @@
+"""Tests of clarinet_core.audio."""
+import numpy as np
+import pytest
+
+from clarinet_core import audio
+
+
+def test_round_trip_time():
+    # τ = 2l/c with l = 0.58 m, c = 343 m/s
+    assert audio.round_trip_time() == pytest.approx(2 * 0.58 / 343)
+
+
+def test_pressure_is_x_minus_previous_x():
+    # Eq. 3 with y_n = -x_{n-1}: p_n = x_n + y_n
+    x = np.array([0.1, -0.2, 0.3])
+    np.testing.assert_allclose(audio.pressure_signal(x), [-0.3, 0.5])
+
+
+def test_rendered_duration_and_level():
+    x = np.tile([0.25, -0.25], 300)
+    s = audio.render_pressure(x, rate=8000, cutoff=None)
+    assert len(s) == int(599 * audio.round_trip_time() * 8000)
+    assert np.abs(s).max() == pytest.approx(0.9)
+
+
+def test_square_wave_frequency():
+    # the two-state regime has period 2τ: f = c/(4l) ≈ 148 Hz
+    x = np.tile([0.25, -0.25], 400)
+    s = audio.render_pressure(x, rate=16000, cutoff=None)
+    spec = np.abs(np.fft.rfft(s))
+    f = np.fft.rfftfreq(len(s), 1 / 16000)[np.argmax(spec)]
+    assert f == pytest.approx(343 / (4 * 0.58), rel=0.01)
