@@ -238,7 +238,7 @@ def _dG_from_delta(delta, zeta, sqrt, where):
         return (Fp + 1) / (Fp - 1)
     with np.errstate(divide="ignore", invalid="ignore"):
         Fp = np.where(delta <= 1, -zeta * (1 - 3 * delta) / (2 * s), 0.0)
-    return (Fp + 1) / (Fp - 1)
+        return (Fp + 1) / (Fp - 1)
 
 
 def dG(x, gamma, zeta):
