@@ -1,0 +1,135 @@
+# Jupyter Book 1.x configuration (built from the repository root with
+# `jupyter-book build . -W -n --keep-going`; see the Makefile).
+title: "Analytical determination of the attack transient in a clarinet with time-varying blowing pressure"
+author: "André Almeida, Baptiste Bergeot, Christophe Vergez and Bruno Gazengel (article); executable edition"
+copyright: "2015"
+logo: ""
+
+# Only the pages listed in _toc.yml are part of the book.
+only_build_toc_files: true
+exclude_patterns:
+  - _build
+  - .venv
+  - venv
+  - node_modules
+  - tests
+  - benchmarks
+  - clarinet_core
+  - docs
+  - README.md
+  - "book/_assets"
+  - "book/_js"
+  - "**.ipynb_checkpoints"
+  - ".pytest_cache"
+  - ".hypothesis"
+  - ".jupyter_cache"
+  - "*.egg-info"
+  - Thumbs.db
+  - .DS_Store
+
+execute:
+  execute_notebooks: force
+  timeout: 600
+  allow_errors: false
+  stderr_output: show
+  run_in_temp: false
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - colon_fence
+    - deflist
+    - dollarmath
+    - substitution
+  myst_dmath_double_inline: true
+
+bibtex_bibfiles:
+  - references.bib
+
+html:
+  use_multitoc_numbering: true
+  home_page_in_navbar: true
+  use_repository_button: false
+  use_issues_button: false
+  use_edit_page_button: false
+  extra_footer: ""
+  baseurl: ""
+  comments:
+    hypothesis: false
+    utterances: false
+
+# No launch buttons: the book is fully offline (see README.md).
+launch_buttons:
+  notebook_interface: jupyterlab
+  binderhub_url: ""
+  jupyterhub_url: ""
+  thebe: false
+  colab_url: ""
+  deepnote_url: ""
+
+latex:
+  latex_engine: xelatex
+
+sphinx:
+  recursive_update: false
+  config:
+    # Jupyter Book's default extension list minus `sphinx_thebe` (it puts a
+    # CDN URL, in an inline script emitted twice, into every page) and
+    # `sphinx.ext.intersphinx` (network). `sphinx_multitoc_numbering` is
+    # appended by Jupyter Book because of `use_multitoc_numbering`.
+    extensions:
+      - sphinx_togglebutton
+      - sphinx_copybutton
+      - myst_nb
+      - jupyter_book
+      - sphinx_comments
+      - sphinx_external_toc
+      - sphinx_design
+      - sphinx_book_theme
+      - sphinxcontrib.bibtex
+    bibtex_reference_style: author_year
+    bibtex_default_style: plain
+    # Notebook execution: any failing cell fails the build.
+    nb_execution_raise_on_error: true
+    nb_execution_show_tb: true
+    nb_execution_timeout: 600
+    nb_merge_streams: true
+    numfig: true
+    # Offline assets (generated into book/_assets/ by `make assets`, copied
+    # to _build/html/_static/). Paths are relative to _static/.
+    html_static_path:
+      - book/_assets
+      - book/_js
+    mathjax_path: mathjax/es5/tex-mml-chtml.js
+    # MathJax 3 numbers \begin{equation} environments (AMS style); `$...$`
+    # is also recognised so that ipywidgets labels such as "$\gamma$" are
+    # typeset (Markdown math is converted to \(...\) by MyST anyway).
+    mathjax3_config:
+      tex:
+        tags: ams
+        inlineMath: [["\\(", "\\)"], ["$", "$"]]
+    nb_ipywidgets_js:
+      offline-widgets-shim.js: {}
+      requirejs/require.js: {}
+      html-manager/dist/embed-amd.js: {}
+    # Default colour mode of the theme (pydata-sphinx-theme reads it from
+    # html_context; without it the page logs "invalid theme mode").
+    html_context:
+      default_mode: light
+    html_theme_options:
+      search_bar_text: "Search this book..."
+      pygment_light_style: tango
+      pygment_dark_style: monokai
+      use_download_button: true
+      use_fullscreen_button: true
+      use_repository_button: false
+      use_issues_button: false
+      use_edit_page_button: false
+      home_page_in_toc: true
+      show_toc_level: 2
+      launch_buttons:
+        thebe: false
+        binderhub_url: ""
+        jupyterhub_url: ""
+        colab_url: ""
+        deepnote_url: ""
