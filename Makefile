@@ -1,0 +1,138 @@
+# Executable edition of "Analytical determination of the attack transient in a
+# clarinet with time-varying blowing pressure" -- build and test entry points.
+#
+#   make book       set-up (if needed) + HTML book in _build/html/
+#   make test       set-up (if needed) + unit tests + notebooks (nbval) + book
+#   make notebooks  re-execute the chapter notebooks in place (refresh outputs)
+#   make clean      remove build outputs (keeps .venv and node_modules)
+#   make distclean  also remove .venv and node_modules
+#
+# The set-up is idempotent: stamp files in .venv/ and node_modules/ record
+# what was installed, so it is quick when nothing changed.
+
+SHELL := /bin/bash
+.SHELLFLAGS := -euo pipefail -c
+.DEFAULT_GOAL := book
+.DELETE_ON_ERROR:
+
+PYTHON ?= python3
+NPM ?= npm
+VENV := .venv
+VPY := $(VENV)/bin/python
+VBIN := $(VENV)/bin
+# -W -n --keep-going: any warning (or failing cell) fails the build after
+# reporting all of them; --all: fresh Sphinx environment, so warnings of
+# unchanged pages are reported again on every build.
+JB_FLAGS := -W -n --keep-going --all
+
+STAMP_REQ := $(VENV)/.stamp-requirements
+STAMP_PKG := $(VENV)/.stamp-package
+STAMP_KERNEL := $(VENV)/.stamp-kernel
+STAMP_NPM := node_modules/.stamp-npm-ci
+STAMP_ASSETS := node_modules/.stamp-assets
+
+ASSETS := book/_assets
+HTML_MANAGER := node_modules/@jupyter-widgets/html-manager
+
+CHAPTERS := $(sort $(wildcard book/[0-9][0-9]_*.ipynb))
+
+export MPLBACKEND := Agg
+# Use the kernelspec of .venv even if the user has one of the same name.
+export JUPYTER_PREFER_ENV_PATH := 1
+export PIP_DISABLE_PIP_VERSION_CHECK := 1
+export PYDEVD_DISABLE_FILE_VALIDATION := 1
+
+.PHONY: book test notebooks setup venv assets unit-tests nbval html clean distclean
+
+# ---------------------------------------------------------------- set-up --
+
+setup: venv assets
+
+venv: $(STAMP_REQ) $(STAMP_PKG) $(STAMP_KERNEL)
+
+$(VPY):
+	$(PYTHON) -m venv $(VENV)
+
+$(STAMP_REQ): requirements.txt | $(VPY)
+	$(VPY) -m pip install -r requirements.txt
+	touch $@
+
+# Editable install: later edits of clarinet_core/ need no reinstall.
+$(STAMP_PKG): pyproject.toml $(STAMP_REQ)
+	$(VPY) -m pip install -e .
+	touch $@
+
+# Kernelspec "python3" inside .venv (used by nbconvert, nbval, jupyter-book).
+$(STAMP_KERNEL): $(STAMP_REQ)
+	$(VPY) -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (ipykernel)"
+	touch $@
+
+$(STAMP_NPM): package.json package-lock.json
+	$(NPM) ci --ignore-scripts --no-audit --no-fund
+	touch $@
+
+# Offline JavaScript for the HTML book, served from _build/html/_static/
+# (book/_assets/ is listed in html_static_path in _config.yml).
+assets: $(STAMP_ASSETS)
+
+$(STAMP_ASSETS): $(STAMP_NPM)
+	rm -rf $(ASSETS)
+	mkdir -p $(ASSETS)/mathjax $(ASSETS)/requirejs $(ASSETS)/html-manager/dist
+	cp -R node_modules/mathjax/es5 $(ASSETS)/mathjax/es5
+	cp node_modules/mathjax/LICENSE $(ASSETS)/mathjax/
+	cp node_modules/requirejs/require.js $(ASSETS)/requirejs/
+	cp $(HTML_MANAGER)/dist/embed-amd.js $(HTML_MANAGER)/dist/embed.js.LICENSE.txt $(ASSETS)/html-manager/dist/
+	cp $(HTML_MANAGER)/dist/*.woff $(HTML_MANAGER)/dist/*.woff2 $(HTML_MANAGER)/dist/*.ttf \
+	   $(HTML_MANAGER)/dist/*.eot $(HTML_MANAGER)/dist/*.svg $(ASSETS)/html-manager/dist/
+	touch $@
+
+# ------------------------------------------------------------------ book --
+
+book: setup html
+	@echo "The book is at $(CURDIR)/_build/html/index.html"
+	@echo "(or serve it: $(VPY) -m http.server -d _build/html)"
+
+# _build/html is removed first: Sphinx 7.4 does not overwrite static files
+# that already exist in the output (stale offline assets otherwise).
+html: setup
+	rm -rf _build/html
+	$(VBIN)/jupyter-book build . $(JB_FLAGS)
+
+# ------------------------------------------------------------------ test --
+
+# 1. unit tests (pytest exit code 5 = "no tests collected" is not a failure
+#    while tests/ is still empty), 2. every notebook executed by nbval,
+#    3. the book built with warnings as errors.
+test: setup
+	$(MAKE) --no-print-directory unit-tests
+	$(MAKE) --no-print-directory nbval
+	$(MAKE) --no-print-directory html
+	@echo "make test: all steps passed"
+
+unit-tests: setup
+	@if [ -d tests ]; then \
+	  rc=0; $(VPY) -m pytest tests/ || rc=$$?; \
+	  if [ $$rc -eq 5 ]; then echo "pytest: no unit tests collected in tests/ (exit 5), continuing"; \
+	  elif [ $$rc -ne 0 ]; then exit $$rc; fi; \
+	else echo "no tests/ directory, skipping unit tests"; fi
+
+nbval: setup
+	$(VPY) -m pytest --nbval-lax --nbval-current-env --nbval-cell-timeout=600 book/
+
+# ------------------------------------------------------------- notebooks --
+
+notebooks: setup
+	$(VBIN)/jupyter nbconvert --to notebook --execute --inplace \
+	  --ExecutePreprocessor.kernel_name=python3 \
+	  --ExecutePreprocessor.timeout=600 \
+	  $(CHAPTERS)
+
+# ----------------------------------------------------------------- clean --
+
+clean:
+	rm -rf _build $(ASSETS) $(STAMP_ASSETS) .pytest_cache .hypothesis .jupyter_cache
+	find . -path ./.venv -prune -o -path ./node_modules -prune -o \
+	  \( -name __pycache__ -o -name .ipynb_checkpoints \) -type d -print0 | xargs -0 rm -rf
+
+distclean: clean
+	rm -rf $(VENV) node_modules *.egg-info
