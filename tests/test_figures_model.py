@@ -78,7 +78,7 @@ def test_transients_data_equal_iterates():
     # Fig. ExTrasCI1ArtRec1), three grey levels black!20/45/90
     fig = mf.fig_static_transients()
     ax = fig.axes[0]
-    grey = [ln for ln in ax.get_lines() if ln.get_label().startswith("$w_0$")]
+    grey = [ln for ln in ax.get_lines() if ln.get_label().startswith("w₀")]
     assert [ln.get_color() for ln in grey] == ["0.80", "0.55", "0.10"]
     xs = cc.fixed_point(0.42, 0.5)
     ref = cc.iterate_constant(xs + np.array([1e-2, 1e-5, 1e-10]), 0.42, 0.5, 160)

@@ -137,10 +137,10 @@ def fig_zoom1(zeta=0.5, eps=1e-3, gamma0=0.0, x0=0.0, digits=60, order=8,
     xs = cc.fixed_point(gc, zeta)
     for a in (ax, az):
         a.plot(g, x, ls="none", marker=".", ms=2.5 if a is ax else 7, color=COLORS["sim"],
-               label="iterates $x_n$", zorder=3)
-        a.plot(gc, xs, color=COLORS["fixed"], lw=1.5, label="fixed points $x^*(γ)$")
+               label="iterates xₙ", zorder=3)
+        a.plot(gc, xs, color=COLORS["fixed"], lw=1.5, label="fixed points x*(γ)")
     ax.plot(gc, phi, color=COLORS["invariant"], ls="--", lw=1.0,
-            label=f"invariant curve $φ_ε$ (order {order})")
+            label=f"invariant curve φ_ε (order {order})")
     # zoom window
     half = n_zoom * eps / 2
     w_lo, w_hi = gamma_zoom - half, gamma_zoom + half
@@ -148,13 +148,13 @@ def fig_zoom1(zeta=0.5, eps=1e-3, gamma0=0.0, x0=0.0, digits=60, order=8,
     phz = cc.invariant_curve(gz, zeta, eps, order)
     xsz = cc.fixed_point(gz, zeta)
     az.plot(gz, phz, color=COLORS["invariant"], ls="--", lw=1.3,
-            label=f"invariant curve $φ_ε$ (order {order})")
+            label=f"invariant curve φ_ε (order {order})")
     az.lines[1].set_data(gz, xsz)           # x* drawn on the fine zoom grid
     inwin = (g >= w_lo) & (g <= w_hi)
     ys = np.concatenate([phz, xsz, x[inwin]])
     pad = 0.15 * (ys.max() - ys.min()) + 1e-12
     y_lo, y_hi = ys.min() - pad, ys.max() + pad
-    az.set(xlim=(w_lo, w_hi), ylim=(y_lo, y_hi), xlabel="$γ_n$", ylabel="$x_n$",
+    az.set(xlim=(w_lo, w_hi), ylim=(y_lo, y_hi), xlabel="γₙ", ylabel="xₙ",
            title=f"(b) zoom, {n_zoom} iterations around γ = {gamma_zoom:g}")
     az.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3), useOffset=True)
     ax.add_patch(Rectangle((w_lo, y_lo), w_hi - w_lo, y_hi - y_lo, fill=False,
@@ -163,7 +163,7 @@ def fig_zoom1(zeta=0.5, eps=1e-3, gamma0=0.0, x0=0.0, digits=60, order=8,
             mec="tab:red", mew=1.5)
     ax.annotate("zoom (b)", (w_hi, y_hi), xytext=(w_hi + 0.05, y_hi + 0.12),
                 color="tab:red", arrowprops=dict(arrowstyle="->", color="tab:red"))
-    ax.set(xlim=(0, 1), ylim=(-0.55, 0.55), xlabel="$γ_n$", ylabel="$x_n$",
+    ax.set(xlim=(0, 1), ylim=(-0.55, 0.55), xlabel="γₙ", ylabel="xₙ",
            title=f"(a) ζ = {zeta:g}, ε = {eps:g}, γ₀ = {gamma0:g}, x₀ = {x0:g}, "
                  f"{digits} digits")
     ax.legend(loc="lower left", fontsize=8)
@@ -280,16 +280,16 @@ def fig_dyn_bifurcation(zeta=0.5, eps=1e-3, gamma0=0.0, x0=0.0, digits=(12, 45, 
             if ln.get_marker() == ".":
                 ln.set_color("0.75")
         ax.plot(g, x, ls="none", marker=".", ms=1.8, color="k",
-                label="dynamic: iterates $x_n$" if ax is axes[0] else None)
+                label="dynamic: iterates xₙ" if ax is axes[0] else None)
         ax.axvline(th["gamma_pred"], color="tab:red", ls="--", lw=1.3,
-                   label="predicted $γ_{dt}$ (σ = a)" if ax is axes[0] else None)
+                   label="predicted γ_dt (σ = a)" if ax is axes[0] else None)
         if abs(th["gamma_pred"] - th["gamma_pred_noiseless"]) > 1e-6:
             ax.axvline(th["gamma_pred_noiseless"], color="tab:red", ls=":", lw=1.0,
-                       label="predicted $γ_{dt}$ (σ = 0)" if ax is axes[0] else None)
+                       label="predicted γ_dt (σ = 0)" if ax is axes[0] else None)
         obs = th["gamma_obs"]
         if obs is not None:
             ax.axvline(obs, color="tab:green", lw=1.3,
-                       label="observed $γ_{dt}$" if ax is axes[0] else None)
+                       label="observed γ_dt" if ax is axes[0] else None)
         obs_txt = "never" if obs is None else f"{obs:.3f}"
         ax.set(ylim=(-0.55, 0.55), ylabel="x",
                title=f"a = 1e-{d}: predicted γ_dt = {th['gamma_pred']:.3f}, "

@@ -113,13 +113,13 @@ def fig_F_G(zetas=(0.2, 0.5, 0.8), gamma=0.42, n_points=400, show_rotation=True)
     axF.set(xlabel="p", ylabel="u = F(p)", xlim=(p[0], p[-1]), ylim=(-1.0, 1.0),
             title=f"(a) reed characteristic F, γ = {gamma:g}")
     axF.legend(loc="lower left", fontsize=8)
-    axG.plot(xprev, xprev, ls="--", color="0.5", lw=1, label="$x_n = x_{n-1}$")
+    axG.plot(xprev, xprev, ls="--", color="0.5", lw=1, label="xₙ = xₙ₋₁")
     axG.axhline(0, color="0.85", lw=0.8, zorder=0)
     axG.axvline(0, color="0.85", lw=0.8, zorder=0)
     if show_rotation:
         axG.plot([], [], ls="none", marker="o", mfc="none", color="0.3",
                  label="F mirrored + rotated 45°")
-    axG.set(xlabel="$x_{n-1}$", ylabel="$x_n = G(x_{n-1})$",
+    axG.set(xlabel="xₙ₋₁", ylabel="xₙ = G(xₙ₋₁)",
             xlim=(xprev[0], xprev[-1]), ylim=(-0.9, 0.9),
             title="(b) iterated map G")
     axG.legend(loc="upper left", fontsize=7)
@@ -179,14 +179,14 @@ def fig_static_transients(gamma=0.42, zeta=0.5, w0s=(1e-2, 1e-5, 1e-10),
     fig, ax = fast_figure(width=7.5, height=4.0)
     greys = _GREYS if len(w0s) == 3 else [str(v) for v in np.linspace(0.8, 0.1, len(w0s))]
     for k, (w, c) in enumerate(zip(w0s, greys)):
-        ax.plot(n, x[:, k], color=c, lw=1.2, label=f"$w_0$ = {w:.0e}")
+        ax.plot(n, x[:, k], color=c, lw=1.2, label=f"w₀ = {w:.0e}")
         lo, up = transient_envelope(w, gamma, zeta, n)
         keep = (up - xs) <= envelope_max
         ax.plot(n[keep], lo[keep], ls="--", color="tab:blue", lw=1.1)
         ax.plot(n[keep], up[keep], ls="--", color="tab:blue", lw=1.1,
                 label="envelope, Eq. (sol_stat)" if k == 0 else None)
     ax.axhline(xs, color=COLORS["fixed"], lw=0.6, alpha=0.5)
-    ax.set(xlabel="iteration n", ylabel="$x_n$", xlim=(0, n[-1]),
+    ax.set(xlabel="iteration n", ylabel="xₙ", xlim=(0, n[-1]),
            title=f"static transients, γ = {gamma:g}, ζ = {zeta:g}, "
                  f"G'(x*) = {float(cc.dG_fixed(gamma, zeta)):.4f}")
     ax.legend(loc="lower left", fontsize=8)
@@ -219,7 +219,7 @@ def _draw_static(ax, zeta, gamma_max=1.0, points=True, label=True):
     ax.plot(g_fine[st], xs[st], color=COLORS["fixed"], lw=1.2, ls=":",
             label="x* (unstable)" if label else None)
     ax.plot(g_fine[st], xp[st], color=COLORS["static"], lw=2.5, alpha=0.8,
-            label="two-state $x_\\pm$ (closed form)" if label else None)
+            label="two-state x± (closed form)" if label else None)
     ax.plot(g_fine[st], xm[st], color=COLORS["static"], lw=2.5, alpha=0.8)
     if points:
         g, att = static_bifurcation_cached(float(zeta))
@@ -251,10 +251,10 @@ def fig_static_bifurcation(zeta=0.5):
     fig, ax = fast_figure(width=7.0, height=4.0)
     _draw_static(ax, zeta)
     ax.axvline(cc.GAMMA_ST, color="tab:red", lw=0.8, ls="--")
-    ax.text(cc.GAMMA_ST + 0.01, 0.47, "$γ_{st}$", color="tab:red")
+    ax.text(cc.GAMMA_ST + 0.01, 0.47, "γ_st", color="tab:red")
     gss = float(cc.gamma_ss(zeta))
     ax.axvline(gss, color="tab:green", lw=0.8, ls="--")
-    ax.text(gss + 0.01, 0.42, "$γ_{ss}$", color="tab:green")
+    ax.text(gss + 0.01, 0.42, "γ_ss", color="tab:green")
     ax.set(xlabel="γ", ylabel="x", xlim=(0, 1), ylim=(-0.55, 0.55),
            title=f"static bifurcation diagram, ζ = {zeta:g}")
     ax.legend(loc="lower left", fontsize=8)
