@@ -39,7 +39,7 @@ __all__ = ["Claim", "REPRODUCED", "DIFFERS", "NOT_CHECKABLE", "all_claims",
            "phi_closed_forms_max_difference", "phi2_printed_vs_series",
            "eq16_vs_eq18", "dyn_bif_thresholds", "sim09_envelopes",
            "transient_vs_eps", "noise_ensemble", "ensemble_threshold_stats",
-           "series_term_magnitudes", "n_lin_grid"]
+           "series_term_magnitudes", "n_lin_grid", "claims_html"]
 
 REPRODUCED = "reproduced"
 DIFFERS = "differs"
@@ -913,3 +913,19 @@ def claims_markdown(claims):
             c.id, c.section, c.statement, c.article_value, _fmt(c.computed),
             icon[c.verdict], c.note)) + " |")
     return "\n".join(lines)
+
+
+def claims_html(claims):
+    """The claims as an HTML table (renders in the HTML book and in JupyterLab)."""
+    import html
+    colour = {REPRODUCED: "#1a7f37", DIFFERS: "#b00020", NOT_CHECKABLE: "#666"}
+    head = ("id", "where", "statement", "article", "computed", "verdict", "numbers")
+    rows = ["<table class='claims-table' style='font-size:0.85em'>",
+            "<thead><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr></thead><tbody>"]
+    for c in claims:
+        cells = (c.id, c.section, c.statement, c.article_value, _fmt(c.computed))
+        rows.append("<tr>" + "".join(f"<td>{html.escape(str(x))}</td>" for x in cells)
+                    + f"<td style='color:{colour[c.verdict]};font-weight:bold'>{c.verdict}</td>"
+                    + f"<td>{html.escape(c.note)}</td></tr>")
+    rows.append("</tbody></table>")
+    return "\n".join(rows)

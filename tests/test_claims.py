@@ -266,3 +266,10 @@ def test_series_terms_asymptotic():
     k = r["argmin"][0.1]
     assert 3 < k < 30 and r["terms"][0.1][-1] > r["terms"][0.1][k]
     assert r["argmin"][0.01] == 40
+
+
+def test_html_table_has_one_row_per_claim_and_escapes():
+    cl = C.all_claims()
+    h = C.claims_html(cl)
+    assert h.count("<tr>") == len(cl) + 1
+    assert "G'(x*" not in h or "&#x27;" in h or "G&#x27;" in h   # quotes escaped
