@@ -40,7 +40,7 @@ import numpy as np
 from ._numeric import (MATH_OPS, check_digits, check_order, check_positive,
                        check_range, check_zeta, digits_to_bits, gmpy2_ops,
                        is_mp, to_mpf, to_mpfr)
-from .fixed_point import GAMMA_ST, dG_fixed, fixed_point
+from .fixed_point import GAMMA_ST, dG_fixed, fixed_point, gamma_ss
 from .model import _G_scalar, _Ginv_scalar
 
 __all__ = ["perturbation_terms", "perturbation_taylor", "invariant_curve",
@@ -237,18 +237,23 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
                          gamma_cap=0.99, return_info=False, max_order=30):
     """Invariant curve on the grid γ_n = γ_0 + nε, n = 0..n_last, to working precision.
 
-    The grid orbit φ_n = G(φ_{n-1}, γ_n) is computed by a forward sweep in
-    the attracting region (γ < γ_st) and a backward sweep with
-    :func:`clarinet_core.G_inverse` in the repelling region (γ >= γ_st).
-    The backward sweep starts beyond ``n_last`` (the ramp is extended up to
-    ``gamma_cap``) so that the series error at its start is damped by
-    ``Π 1/|G'|``; the forward sweep starts at the grid point that minimises
-    the estimated error reaching γ_st, ``|ε^k φ_k| Π|G'|``, where the
-    series is optimally truncated before its smallest term ``k <= max_order``
-    (it is asymptotic).  Below that start point the ``order``-term series
-    is used.  The two sweeps are different orbits where they meet (at γ_st,
-    where neither damps errors); their gap there is the accuracy limit and
-    is reported in ``info["junction_gap"]``.
+    The invariant curve is the grid orbit ``φ_n = G(φ_{n-1}, γ_n)`` that stays
+    on the repelling slow curve beyond γ_st.  It is computed by
+
+    1. a *backward* sweep with :func:`clarinet_core.G_inverse`, started from
+       the optimally truncated series far beyond the grid (the ramp is
+       extended up to ``gamma_cap``, until ``Π 1/|G'|`` has damped the
+       series error below the working precision ``a``).  Going down, the
+       error stays ``~a`` in the repelling region and grows like
+       ``a Π 1/|G'|`` below γ_st;
+    2. a *forward* sweep with ``G`` from the grid point where the optimally
+       truncated series error times the damping ``Π|G'|`` up to just past
+       the superstable point γ_ss is smallest;
+    3. the two orbits are joined at the index where their error estimates
+       cross; below the forward start the ``order``-term series is used.
+
+    ``info`` (``return_info=True``) reports the start indices, the junction,
+    the gap between the two orbits there and an error estimate per point.
 
     Parameters
     ----------
@@ -264,12 +269,12 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
         Working precision in decimal digits (None: float64).
     order : int
         Order of the series used below the forward start point.
-    max_order : int
-        Highest order tried at the two start points.
     gamma_cap : float
         Largest γ used when extending the ramp for the backward sweep.
     return_info : bool
-        Also return a dict with the start indices and the error estimates.
+        Also return a dict describing the construction.
+    max_order : int
+        Highest order tried for the optimally truncated series at the starts.
 
     Returns
     -------
@@ -285,89 +290,118 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
         raise ValueError(f"n_last = {n_last!r} must be an integer >= 1")
     z, e, g0 = float(zeta), float(eps), float(gamma0)
     n_cap = int(math.floor((gamma_cap - g0) / e))
-    n_top = max(n_last, min(n_cap, n_last + 10**6))
+    n_top = max(n_last, n_cap)
     gam = g0 + e * np.arange(n_top + 1)
     gam = gam[gam < 1.0]
     n_top = gam.size - 1
+    if n_last > n_top:
+        raise ValueError(f"n_last = {n_last} reaches γ >= 1")
     n_st = int(np.searchsorted(gam, GAMMA_ST))          # first γ_n >= γ_st
     logdG = np.log(np.abs(dG_fixed(np.clip(gam, 0, 1), z)) + 1e-300)
-    # ---- backward start: as far as useful, at most n_top
-    need = (digits if digits else 17) * math.log(10) + 10
+    log_a = -(digits if digits else 15.95) * math.log(10)   # working precision
+    # ---- 1. backward start
     acc = np.cumsum(logdG[n_st:])            # log expansion from n_st upward
     n_b = n_top
+    need = -log_a + 10
     if acc.size and acc[-1] > need:
-        n_b = max(n_last, n_st + int(np.searchsorted(acc, need)) + 1)
-        n_b = min(n_b, n_top)
-    # ---- forward start: minimise log(series error) + damping to n_st
-    valid = np.nonzero(gam[:n_st] > 1e-3)[0]
+        n_b = min(n_top, max(n_last, n_st + int(np.searchsorted(acc, need)) + 1))
+    k_b = int(_optimal_truncation(gam[n_b], z, e, max_order)[0][0]) - 1
+    # error estimate of the backward orbit, going down below γ_st
+    log_eb = np.full(n_top + 1, log_a)
+    for n in range(n_st - 1, -1, -1):
+        log_eb[n] = log_eb[n + 1] - logdG[n + 1]
+    # ---- 2. forward start: smallest error just past the superstable point
+    n_ss = min(int(np.searchsorted(gam, float(gamma_ss(z)))) + 1, n_st)
+    valid = np.nonzero((gam[:n_ss] > 1e-3))[0]
+    if not valid.size:
+        valid = np.nonzero((gam[:n_st] > 1e-3))[0][:1]
     n_a, k_a = None, order
+    log_ef = np.full(n_top + 1, np.inf)
     if valid.size:
         ks, errs = _optimal_truncation(gam[valid], z, e, max_order)
         err = np.log(errs + 1e-300)
-        damp = np.array([logdG[k + 1:n_st].sum() for k in valid])
+        damp = np.array([logdG[k + 1:n_ss + 1].sum() for k in valid])
         best = int(np.argmin(err + damp))
         n_a, k_a = int(valid[best]), int(ks[best]) - 1
-    k_b = int(_optimal_truncation(gam[n_b], z, e, max_order)[0][0]) - 1
-    # ---- sweeps
+        log_ef[n_a] = err[best]
+        for n in range(n_a + 1, n_st):
+            log_ef[n] = max(log_ef[n - 1] + logdG[n], log_a)
+    # ---- 3. junction: lowest n < n_st from which the backward orbit is better
+    n_j = n_st
+    while n_j - 1 >= 0 and (n_a is None or n_j - 1 > n_a) and \
+            log_eb[n_j - 1] < log_ef[n_j - 1] and gam[n_j - 1] > float(gamma_ss(z)):
+        n_j -= 1
+
+    def _sweeps(series_at, G1, Ginv1):
+        vals = [None] * (n_top + 1)
+        lo = n_a if n_a is not None else n_j
+        for n in range(0, lo):
+            vals[n] = series_at(n, order)
+        if n_a is not None:
+            vals[n_a] = series_at(n_a, k_a)
+            for n in range(n_a + 1, n_j):
+                vals[n] = G1(vals[n - 1], n)
+        vals[n_b] = series_at(n_b, k_b)
+        stop = n_j
+        for n in range(n_b, n_j, -1):
+            try:
+                vals[n - 1] = Ginv1(vals[n], n)
+            except ValueError:                  # left the branch of G⁻¹
+                stop = n
+                break
+        for n in range(n_j, stop):              # (only if the branch was left)
+            vals[n] = G1(vals[n - 1], n) if n > 0 else series_at(n, order)
+        gap = abs(vals[stop] - G1(vals[stop - 1], stop)) if stop > 0 else 0 * vals[0]
+        return vals, gap, stop
+
     if digits is None:
         ops = MATH_OPS
-        phi = np.empty(n_top + 1)
-        lo = n_a if n_a is not None else n_st
-        phi[:] = np.nan
-        good = gam > 0
-        phi[good] = invariant_curve(gam[good], z, e, order)
-        if n_a is not None:
-            phi[n_a] = invariant_curve(gam[n_a], z, e, k_a)
-        phi[n_b] = invariant_curve(gam[n_b], z, e, k_b)
-        if n_a is not None:
-            for n in range(n_a + 1, n_st):
-                phi[n] = _G_scalar(phi[n - 1], gam[n], z, ops)[0]
-        for n in range(n_b, n_st, -1):
-            phi[n - 1] = _Ginv_scalar(phi[n], gam[n], z, ops)
-        gap = abs(phi[n_st] - _G_scalar(phi[n_st - 1], gam[n_st], z, ops)[0]) if n_st > 0 else 0.0
-        out = phi[:n_last + 1]
-        if np.isnan(out).any():
-            raise ValueError("the invariant curve is undefined at γ = 0; "
-                             "use gamma0 > 0")
+        if (gam[:max(n_a or 0, 1)] <= 0).any() and n_a is not None and n_a > 0:
+            pass
+
+        def series_at(n, k):
+            if gam[n] <= 0:
+                raise ValueError("the invariant curve is undefined at γ = 0; "
+                                 "use gamma0 > 0")
+            return float(invariant_curve(gam[n], z, e, k))
+        vals, gap, n_j = _sweeps(series_at,
+                                 lambda x, n: _G_scalar(x, gam[n], z, ops)[0],
+                                 lambda x, n: _Ginv_scalar(x, gam[n], z, ops))
+        out = np.array(vals[:n_last + 1], dtype=float)
+        gap = float(gap)
     else:
         bits = digits_to_bits(digits)
-        with mpmath.workdps(digits + 5):
-            # floats are read as their decimal repr, as in simulate()
-            mz, me, mg0 = (mpmath.mpf(str(v)) for v in (zeta, eps, gamma0))
-            gm = [mg0 + n * me for n in range(n_top + 1)]
-
-            def series_at(n):
-                k = k_a if n == n_a else (k_b if n == n_b else order)
-                return invariant_curve(gm[n], mz, me, k)
-            vals = [None] * (n_top + 1)
-            for n in range(0, n_top + 1):
-                if (n_a is not None and n < n_a) or n in (n_a, n_b):
-                    if gam[n] <= 0:
-                        raise ValueError("the invariant curve is undefined at "
-                                         "γ = 0; use gamma0 > 0")
-                    vals[n] = series_at(n)
-            if n_a is None:
-                for n in range(0, n_st):
-                    vals[n] = series_at(n)
         with gmpy2.context(gmpy2.get_context(), precision=bits + 16):
             ops = gmpy2_ops()
             zr = gmpy2.mpfr(str(zeta))
             g0r, er = gmpy2.mpfr(str(gamma0)), gmpy2.mpfr(str(eps))
             gr = [g0r + n * er for n in range(n_top + 1)]
-            w = [to_mpfr(v) if v is not None else None for v in vals]
-            if n_a is not None:
-                for n in range(n_a + 1, n_st):
-                    w[n] = _G_scalar(w[n - 1], gr[n], zr, ops)[0]
-            for n in range(n_b, n_st, -1):
-                w[n - 1] = _Ginv_scalar(w[n], gr[n], zr, ops)
-            gap = float(abs(w[n_st] - _G_scalar(w[n_st - 1], gr[n_st], zr, ops)[0])) if n_st > 0 else 0.0
+
+            def series_at(n, k):
+                if gam[n] <= 0:
+                    raise ValueError("the invariant curve is undefined at γ = 0; "
+                                     "use gamma0 > 0")
+                with mpmath.workdps(digits + 5):
+                    # floats are read as their decimal repr, as in simulate()
+                    mz, me, mg0 = (mpmath.mpf(str(v)) for v in (zeta, eps, gamma0))
+                    return to_mpfr(invariant_curve(mg0 + n * me, mz, me, k))
+            vals, gap, n_j = _sweeps(series_at,
+                                     lambda x, n: _G_scalar(x, gr[n], zr, ops)[0],
+                                     lambda x, n: _Ginv_scalar(x, gr[n], zr, ops))
+            gap = float(gap)
         with mpmath.workdps(digits):
-            out = np.array([+to_mpf(v) for v in w[:n_last + 1]], dtype=object)
+            out = np.array([+to_mpf(v) for v in vals[:n_last + 1]], dtype=object)
     if return_info:
-        info = dict(n_forward_start=n_a, n_st=n_st, n_backward_start=n_b,
+        log_err = np.where(np.arange(n_top + 1) >= n_j, log_eb, log_ef)
+        if n_a is not None:
+            log_err[:n_a] = np.nan
+        info = dict(n_forward_start=n_a, n_st=n_st, n_junction=n_j,
+                    n_backward_start=n_b,
                     gamma_forward_start=None if n_a is None else float(gam[n_a]),
+                    gamma_junction=float(gam[n_j]),
                     gamma_backward_start=float(gam[n_b]),
                     order_forward_start=k_a, order_backward_start=k_b,
-                    junction_gap=float(gap))
+                    junction_gap=gap,
+                    log10_error_estimate=(log_err / math.log(10))[:n_last + 1])
         return out, info
     return out

@@ -205,7 +205,12 @@ def actual_envelope(x, ref):
     ndarray of float64 (may contain 0 where x equals the reference exactly)
     """
     if np.asarray(x).dtype == object or np.asarray(ref).dtype == object:
-        return np.array([float(abs(mpmath.mpf(a) - mpmath.mpf(b))) for a, b in zip(x, ref)])
+        # subtract at the precision the numbers carry, not at mpmath's current one
+        def bits(v):
+            return v._mpf_[3] if isinstance(v, mpmath.mpf) else 53
+        prec = max([bits(v) for v in x] + [bits(v) for v in ref] + [53]) + 10
+        with mpmath.workprec(prec):
+            return np.array([float(abs(mpmath.mpf(a) - mpmath.mpf(b))) for a, b in zip(x, ref)])
     return np.abs(np.asarray(x, float) - np.asarray(ref, float))
 
 

@@ -58,17 +58,29 @@ def test_order_65_runs_and_is_finite():
 
 
 def test_grid_curve_is_an_orbit_to_working_precision():
-    # φ_n = G(φ_{n-1}, γ_n) along the grid, to ~10^-(digits-5), in both regions
+    # φ_n = G(φ_{n-1}, γ_n) along the grid, to ~10^-(digits-5), except where
+    # the forward and backward sweeps are joined
     digits = 50
     phi, info = cc.invariant_curve_grid(0.5, 0.005, 1e-4, 170, digits=digits, return_info=True)
     with mpmath.workdps(digits):
         g = [mpmath.mpf("1e-4") + n * mpmath.mpf("0.005") for n in range(171)]
-        # an orbit from the forward start on (below it: the 8-term series)
         res = [abs(phi[n] - cc.G(phi[n - 1], g[n], mpmath.mpf("0.5")))
-               for n in range(info["n_forward_start"] + 1, 171) if n != info["n_st"]]
+               for n in range(info["n_forward_start"] + 1, 171) if n != info["n_junction"]]
     assert max(res) < mpmath.mpf(10) ** (-digits + 5)
-    # where the two sweeps meet, the gap is far below the article's w_min ~ 1e-26
-    assert info["junction_gap"] < 1e-33
+
+
+def test_grid_curve_error_estimate_holds():
+    # independent check of the accuracy claim: the 40-digit curve against an
+    # 80-digit one, within 10x the reported error estimate, from the junction on
+    phi40, info = cc.invariant_curve_grid(0.5, 0.005, 1e-4, 170, digits=40, return_info=True)
+    phi80 = cc.invariant_curve_grid(0.5, 0.005, 1e-4, 170, digits=80)
+    est = info["log10_error_estimate"]
+    for n in range(info["n_junction"], 171):
+        with mpmath.workdps(90):
+            d = abs(phi40[n] - phi80[n])
+        assert d <= 10 * 10.0 ** est[n] or d < 1e-38, n
+    # the sweeps cover the article's doubtful range 10 < n < 130 of Fig. sim09
+    assert info["n_junction"] <= 11
 
 
 def test_grid_curve_close_to_series():

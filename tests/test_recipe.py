@@ -63,3 +63,13 @@ def test_prediction_follows_simulation_sim06():
 def test_threshold_iteration():
     assert cc.threshold_iteration([0, 0.05, 0.2, 0.01], 0.1) == 2
     assert cc.threshold_iteration([0, 0.05], 0.1) is None
+
+
+def test_actual_envelope_keeps_the_precision_of_its_inputs():
+    # 60-digit numbers differing by 1e-40: the difference must survive even
+    # though mpmath's current precision is 15 digits
+    import mpmath
+    with mpmath.workdps(60):
+        a = [mpmath.mpf("0.1") + mpmath.mpf("1e-40")]
+        b = [mpmath.mpf("0.1")]
+    assert cc.actual_envelope(a, b)[0] == pytest.approx(1e-40, rel=1e-10)
