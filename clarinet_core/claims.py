@@ -630,8 +630,9 @@ def claim_sim09_valid_range():
                  "4 < n < 160", worst, _verdict(ok), 1.0,
                  f"max |log10(|w_n|/w̃_n)| = {worst:.2f} on n = 4…10 and n = {n_a}…160, where the reference "
                  f"is accurate: the 8-term series for n ≤ 10, the invariant orbit at 60 digits "
-                 f"(cc.reference_curve(method='accurate')) for n ≥ {n_a}; in between that reference falls back "
-                 f"on the 8-term series, so 10 < n < {n_a} cannot be assessed. The prediction stays within a "
+                 f"(cc.reference_curve(method='accurate')) for n ≥ {n_a}"
+                 + (f"; in between that reference falls back on the 8-term series, so 10 < n < {n_a} "
+                    f"cannot be assessed" if n_a > 11 else "") + ". The prediction stays within a "
                  f"factor 10 up to n = {hi} (M = {r['pred'].M})", dict(worst=worst, n_accurate=n_a, hi=hi))
 
 
