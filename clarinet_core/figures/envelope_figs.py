@@ -81,7 +81,7 @@ def threshold_comparison(zeta=0.5, eps=1e-3, gamma0=0.0, x0=0.0, digits=60, leve
                 n_obs=n_obs, gamma_obs=None if n_obs is None else float(g[n_obs]))
 
 
-def I_difference(zeta=0.5, eps=0.05, gamma_lo=0.1, order=4, n=300):
+def I_difference(zeta=0.5, eps=0.05, gamma_lo=0.1, order=4, n=200):
     """γ grid, I(γ) (Eq. in), Ĩ(γ) (Eq. approx_in) and I - Ĩ on [gamma_lo, 1].
 
     Returns
@@ -194,8 +194,8 @@ def fig_wn05(zeta=0.5, eps=0.05, gamma0=0.1, order=4, gamma_lo=0.1,
     check_zeta(zeta)
     check_positive("eps", eps)
     check_range("gamma0", gamma0, 0.0, cc.GAMMA_ST, hi_open=True)
-    fig, (ax, ad) = fast_figure(2, 1, width=7.5, height=6.4, left=0.11, bottom=0.08,
-                                top=0.95, hspace=0.32,
+    fig, (ax, ad) = fast_figure(2, 1, width=7.0, height=5.6, left=0.11, bottom=0.09,
+                                top=0.95, hspace=0.5,
                                 gridspec_kw={"height_ratios": [2.2, 1]})
     gt = np.linspace(0.0, 1.0, 400)
     It = np.asarray(cc.I_tilde(gt, zeta))
@@ -220,7 +220,7 @@ def fig_wn05(zeta=0.5, eps=0.05, gamma0=0.1, order=4, gamma_lo=0.1,
         ax.axvline(gdt, color="tab:green", ls="-.", lw=1.0)
         ax.text(gdt - 0.01, level + 0.03, f"γ_dt = {gdt:.3f}", color="tab:green",
                 ha="right")
-    ax.text(gamma0 + eps, level + 0.015, "γ₀+ε", color="tab:green", ha="center")
+    ax.text(gamma0 + eps - 0.015, level - 0.03, "γ₀+ε", color="tab:green", ha="right")
     ax.axvline(cc.GAMMA_ST, color="0.6", lw=0.8)
     ax.set(xlim=(0, 1), ylim=(-0.02, max(It.max(), level) * 1.15), xlabel="γ",
            ylabel="I(γ), Ĩ(γ)", title=f"(a) ζ = {zeta:g}, ε = {eps:g}, γ₀ = {gamma0:g}")
