@@ -173,7 +173,7 @@ def I_integral(gamma, zeta, eps, order=4):
     """
     check_zeta(zeta)
     check_positive("eps", eps)
-    check_range("gamma", gamma, float(eps) + 0.01, 1.0)
+    check_range("gamma", gamma, float(eps) + 0.01 - 1e-12, 1.0)
     z, e = float(zeta), float(eps)
 
     def integrand(gp):
