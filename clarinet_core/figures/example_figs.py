@@ -101,8 +101,18 @@ def _case(zeta, eps, gamma0, x0, gamma_M, digits, order, n_after, refs):
     out = dict(M=M, N=N, n=np.arange(N + 1), gamma=np.asarray(g, float),
                x=np.asarray(x, float) if digits else x, pred=pred)
     if "series" in refs:
-        if digits:
+        # float64 rounding of the series (~1e-18) only matters when the
+        # envelope gets near it: evaluate at working precision only then
+        tiny = float(np.min(pred.log10_w[pred.N_lin:M + 1])) < -13
+        if digits and tiny:
             ref = series_reference_mp(zeta, eps, g, gamma_M, M, digits, order)
+            out["w_series"] = _envelope_mp(x, ref, digits)
+        elif digits:
+            ref = cc.reference_curve(zeta, eps, gamma0, N, gamma_M=gamma_M,
+                                     method="series", order=order)
+            with mpmath.workdps(int(digits)):
+                ref = np.array([mpmath.mpf(float(v)) for v in ref], dtype=object)
+                ref[M + 1:] = cc.fixed_point(mpmath.mpf(gamma_M), mpmath.mpf(zeta))
             out["w_series"] = _envelope_mp(x, ref, digits)
         else:
             ref = cc.reference_curve(zeta, eps, gamma0, N, gamma_M=gamma_M,
