@@ -169,8 +169,11 @@ def reference_curve(zeta, eps, gamma0, n_iter, gamma_M=None, method="series",
     ----------
     method : {"series", "accurate"}
         ``"series"``: the perturbation series of ``order`` terms (the article's
-        choice, 8 terms); ``"accurate"``: :func:`invariant_curve_grid` at
-        ``digits`` (the invariant orbit to working precision).
+        choice, 8 terms); ``"accurate"``: :func:`invariant_curve_grid` (the
+        invariant orbit to working precision).
+    digits : int, optional
+        Precision of the reference (both methods): mpmath numbers at that many
+        digits; None gives float64.
 
     Returns
     -------
@@ -180,7 +183,15 @@ def reference_curve(zeta, eps, gamma0, n_iter, gamma_M=None, method="series",
     check_zeta(zeta)
     gam = ramp_profile(eps, gamma0, n_iter, gamma_M)
     M = n_iter if gamma_M is None else min(interruption_index(eps, gamma0, gamma_M), n_iter)
-    if method == "series":
+    if method == "series" and digits:
+        with mpmath.workdps(digits):
+            z, e = mpmath.mpf(str(zeta)), mpmath.mpf(str(eps))
+            g0 = mpmath.mpf(str(gamma0))
+            gm = [min(g0 + n * e, mpmath.mpf(str(gamma_M))) if gamma_M is not None else g0 + n * e
+                  for n in range(n_iter + 1)]
+            ref = np.array(list(invariant_curve(np.array(gm, dtype=object), z, e, order)),
+                           dtype=object)
+    elif method == "series":
         ref = np.asarray(invariant_curve(gam, zeta, eps, order), float)
     elif method == "accurate":
         ref = invariant_curve_grid(zeta, eps, gamma0, max(M, 1), digits=digits,
@@ -192,7 +203,11 @@ def reference_curve(zeta, eps, gamma0, n_iter, gamma_M=None, method="series",
     else:
         raise ValueError(f"method = {method!r} must be 'series' or 'accurate'")
     if gamma_M is not None and M < n_iter:
-        xs = fixed_point(mpmath.mpf(gamma_M) if ref.dtype == object else float(gamma_M), zeta)
+        if ref.dtype == object:
+            with mpmath.workdps(digits or 15):
+                xs = fixed_point(mpmath.mpf(str(gamma_M)), mpmath.mpf(str(zeta)))
+        else:
+            xs = fixed_point(float(gamma_M), zeta)
         ref[M + 1:] = xs
     return ref
 

@@ -73,3 +73,13 @@ def test_actual_envelope_keeps_the_precision_of_its_inputs():
         a = [mpmath.mpf("0.1") + mpmath.mpf("1e-40")]
         b = [mpmath.mpf("0.1")]
     assert cc.actual_envelope(a, b)[0] == pytest.approx(1e-40, rel=1e-10)
+
+
+def test_series_reference_at_working_precision():
+    # with digits, the 8-term reference is computed in mpmath, so amplitudes far
+    # below 1e-16 are resolved (needed by Fig. sim09, w_min ~ 1e-26)
+    import mpmath
+    ref = cc.reference_curve(0.5, 0.005, 1e-4, 200, gamma_M=0.9, digits=40)
+    assert isinstance(ref[100], mpmath.mpf) and isinstance(ref[-1], mpmath.mpf)
+    f64 = cc.reference_curve(0.5, 0.005, 1e-4, 200, gamma_M=0.9)
+    assert abs(float(ref[100]) - f64[100]) < 1e-15
