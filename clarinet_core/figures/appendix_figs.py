@@ -43,11 +43,16 @@ def _symlog(v):
     return np.sign(v) * np.log10(1 + np.abs(v) / LINTHRESH)
 
 
+_SUP = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+_SUB = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
+
+
 def _symlog_label(v):
+    # plain Unicode (no mathtext): mathtext layout dominated the update time
     if v == 0:
         return "0"
     k = int(round(np.log10(abs(v))))
-    return ("−" if v < 0 else "") + f"$10^{{{k}}}$"
+    return ("−" if v < 0 else "") + "10" + str(k).translate(_SUP)
 
 
 def fig_icterms(zeta=None, zetas=ICTERMS_ZETAS, gamma_min=0.05, gamma_max=0.99,
@@ -77,7 +82,10 @@ def fig_icterms(zeta=None, zetas=ICTERMS_ZETAS, gamma_min=0.05, gamma_max=0.99,
         raise ValueError(f"zeta = {zeta} must lie in (0, 1)")
     ncols = 2
     nrows = int(np.ceil(n_terms / ncols))
-    fig, axes = new_figure(nrows, ncols, width=8.0, height=3.0 * nrows, sharex=True)
+    # explicit margins instead of constrained layout: faster explorer updates
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(nrows, ncols, figsize=(8.0, 3.0 * nrows), sharex=True)
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.09, top=0.94, wspace=0.18, hspace=0.25)
     axes = np.atleast_1d(axes).ravel()
     cmap = matplotlib.colormaps["viridis"]
     all_z = list(zetas) + ([zeta] if zeta is not None else [])
@@ -111,7 +119,7 @@ def fig_icterms(zeta=None, zetas=ICTERMS_ZETAS, gamma_min=0.05, gamma_max=0.99,
         ax.yaxis.set_minor_locator(NullLocator())
         ax.axvline(1 / 3, color=COLORS["static"], lw=0.8, ls=":")
         ax.axvline(0.1, color=COLORS["static"], lw=0.8, ls="--")
-        ax.set_title(f"$\\varphi_{i}(\\gamma)$")
+        ax.set_title(f"φ{str(i).translate(_SUB)}(γ)")
         ax.grid(alpha=0.3)
     for ax in axes[-ncols:]:
         ax.set_xlabel("γ")
