@@ -47,6 +47,9 @@ bibtex_bibfiles:
   - references.bib
 
 html:
+  # Without an icon every browser requests /favicon.ico (HTTP 404, a
+  # console error on every page; found by tests/browser).
+  favicon: book/_js/favicon.svg
   use_multitoc_numbering: true
   home_page_in_navbar: true
   use_repository_button: false

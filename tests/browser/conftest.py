@@ -1,0 +1,160 @@
+"""Fixtures of the browser tests (marker ``browser``).
+
+* ``book_server``: a threaded ``http.server`` on 127.0.0.1 (free port)
+  serving ``_build/html``; the tests SKIP with a clear reason when
+  ``_build/html/index.html`` is missing (the book is not built), unless
+  ``BROWSER_TESTS_REQUIRED=1`` (set by ``make test``), where they FAIL.
+* ``browser``: Playwright for Python driving Debian's chromium (path from
+  ``$CHROMIUM``, else ``chromium`` on ``$PATH``, else ``/usr/bin/chromium``).
+  Playwright never downloads a browser here.
+* ``toc_pages()``: the pages of the table of contents, read from ``_toc.yml``.
+
+Run: ``.venv/bin/python -m pytest tests/browser -m browser`` after
+``make html`` (``make test`` does this after the book build).
+"""
+from __future__ import annotations
+
+import functools
+import http.server
+import os
+import shutil
+import socket
+import threading
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+HTML_DIR = ROOT / "_build" / "html"
+TOC_FILE = ROOT / "_toc.yml"
+
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-dev-shm-usage",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
+
+
+def pytest_configure(config):
+    config.addinivalue_line(
+        "markers", "browser: real-client tests (Playwright + chromium on the built "
+        "book, and a JupyterLab session); run after the book build")
+
+
+def required() -> bool:
+    """True when skipping is not allowed (``make test`` sets it)."""
+    return os.environ.get("BROWSER_TESTS_REQUIRED", "") not in ("", "0")
+
+
+def skip_or_fail(reason: str):
+    if required():
+        pytest.fail(f"{reason} (BROWSER_TESTS_REQUIRED is set, so this is a failure)",
+                    pytrace=False)
+    pytest.skip(reason)
+
+
+def chromium_path() -> str | None:
+    for cand in (os.environ.get("CHROMIUM"), shutil.which("chromium"),
+                 "/usr/bin/chromium"):
+        if cand and os.path.isfile(cand) and os.access(cand, os.X_OK):
+            return cand
+    return None
+
+
+def closed_port() -> int:
+    """A local TCP port with nothing listening (bound then released)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+# ------------------------------------------------------------ TOC pages --
+
+def toc_pages() -> list[str]:
+    """Document names (``book/03_stability``...) of ``_toc.yml``, in order."""
+    import yaml
+
+    toc = yaml.safe_load(TOC_FILE.read_text(encoding="utf-8"))
+    pages: list[str] = []
+
+    def walk(entries):
+        for e in entries or ():
+            if "file" in e:
+                f = Path(e["file"])
+                pages.append(f.with_suffix("").as_posix() if f.suffix in (".md", ".ipynb")
+                             else f.as_posix())
+            walk(e.get("sections"))
+            walk(e.get("chapters"))
+
+    pages.append(toc["root"])
+    walk(toc.get("chapters"))
+    for part in toc.get("parts") or ():
+        walk(part.get("chapters"))
+    walk(toc.get("sections"))
+    return pages
+
+
+# ----------------------------------------------------------- HTTP server --
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, format, *args):  # noqa: A002 (signature of the base class)
+        pass
+
+
+@pytest.fixture(scope="session")
+def built_book() -> Path:
+    if not (HTML_DIR / "index.html").is_file():
+        skip_or_fail(f"the book is not built: {HTML_DIR / 'index.html'} is missing "
+                     "(run `make html` first; `make test` runs these tests after the build)")
+    return HTML_DIR
+
+
+@pytest.fixture(scope="session")
+def book_server(built_book):
+    """Base URL (``http://127.0.0.1:PORT``) of a server of ``_build/html``."""
+    handler = functools.partial(_QuietHandler, directory=str(built_book))
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    httpd.daemon_threads = True
+    thread = threading.Thread(target=httpd.serve_forever, name="book-server", daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{httpd.server_address[1]}"
+    finally:
+        httpd.shutdown()
+        httpd.server_close()
+        thread.join(timeout=10)
+
+
+# --------------------------------------------------------------- browser --
+
+@pytest.fixture(scope="session")
+def playwright_instance():
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:  # pragma: no cover - requirements.txt pins playwright
+        skip_or_fail("playwright for Python is not installed (pip install -r requirements.txt)")
+    with sync_playwright() as p:
+        yield p
+
+
+@pytest.fixture(scope="session")
+def browser(playwright_instance):
+    exe = chromium_path()
+    if exe is None:
+        skip_or_fail("no chromium executable (set $CHROMIUM, or apt-get install chromium; "
+                     ".ci/run installs it)")
+    # No network: everything but the loopback goes to a closed local port
+    # (a discard "proxy"), so a request leaving 127.0.0.1 fails; the tests
+    # also report any such request.
+    b = playwright_instance.chromium.launch(
+        executable_path=exe, headless=True, args=CHROMIUM_ARGS,
+        proxy={"server": f"http://127.0.0.1:{closed_port()}",
+               "bypass": "127.0.0.1,localhost"})
+    try:
+        yield b
+    finally:
+        b.close()
