@@ -3,6 +3,7 @@
 #
 #   make book       set-up (if needed) + HTML book in _build/html/
 #   make test       set-up (if needed) + unit tests + notebooks (nbval) + book
+#                   + browser tests of the book and of JupyterLab (tests/browser)
 #   make notebooks  re-execute the chapter notebooks in place (refresh outputs)
 #   make clean      remove build outputs (keeps .venv and node_modules)
 #   make distclean  also remove .venv and node_modules
@@ -42,7 +43,7 @@ export JUPYTER_PREFER_ENV_PATH := 1
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: book test notebooks setup venv assets unit-tests nbval html clean distclean
+.PHONY: book test notebooks setup venv assets unit-tests nbval html browser-tests clean distclean
 
 # ---------------------------------------------------------------- set-up --
 
@@ -102,19 +103,31 @@ html: setup
 
 # 1. unit tests (pytest exit code 5 = "no tests collected" is not a failure
 #    while tests/ is still empty), 2. every notebook executed by nbval,
-#    3. the book built with warnings as errors.
+#    3. the book built with warnings as errors, 4. the browser tests of the
+#    built book and of a JupyterLab session (need step 3).
 test: setup
 	$(MAKE) --no-print-directory unit-tests
 	$(MAKE) --no-print-directory nbval
 	$(MAKE) --no-print-directory html
+	$(MAKE) --no-print-directory browser-tests
 	@echo "make test: all steps passed"
 
 unit-tests: setup
 	@if [ -d tests ]; then \
-	  rc=0; $(VPY) -m pytest tests/ || rc=$$?; \
+	  rc=0; $(VPY) -m pytest tests/ --ignore=tests/browser || rc=$$?; \
 	  if [ $$rc -eq 5 ]; then echo "pytest: no unit tests collected in tests/ (exit 5), continuing"; \
 	  elif [ $$rc -ne 0 ]; then exit $$rc; fi; \
 	else echo "no tests/ directory, skipping unit tests"; fi
+
+# Real clients (tests/browser/, marker `browser`): Playwright + Debian
+# chromium on the built book served from 127.0.0.1, and a JupyterLab session
+# (run all, move a slider). Needs _build/html (`make html`); with
+# BROWSER_TESTS_REQUIRED=1 a missing book or chromium is a failure, not a skip.
+# Chromium: $CHROMIUM, else `chromium` on PATH (.ci/run installs it).
+browser-tests: setup
+	@t0=$$(date +%s); rc=0; \
+	BROWSER_TESTS_REQUIRED=1 $(VPY) -m pytest tests/browser -m browser -rs --durations=5 || rc=$$?; \
+	echo "browser tests: exit $$rc in $$(( $$(date +%s) - t0 )) s"; exit $$rc
 
 nbval: setup
 	$(VPY) -m pytest --nbval-lax --nbval-current-env --nbval-cell-timeout=600 book/
