@@ -5,6 +5,8 @@
 #   make test       set-up (if needed) + unit tests + notebooks (nbval) + book
 #                   + browser tests of the book and of JupyterLab (tests/browser)
 #   make notebooks  re-execute the chapter notebooks in place (refresh outputs)
+#   make benchmark  speed table (benchmarks/run.py)
+#   make readme-figure  redraw docs/readme_figure.png
 #   make clean      remove build outputs (keeps .venv and node_modules)
 #   make distclean  also remove .venv and node_modules
 #
@@ -43,7 +45,7 @@ export JUPYTER_PREFER_ENV_PATH := 1
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: book test notebooks setup venv assets unit-tests nbval html browser-tests clean distclean
+.PHONY: book test notebooks setup venv assets unit-tests nbval html browser-tests benchmark readme-figure clean distclean
 
 # ---------------------------------------------------------------- set-up --
 
@@ -139,6 +141,16 @@ notebooks: setup
 	  --ExecutePreprocessor.kernel_name=python3 \
 	  --ExecutePreprocessor.timeout=600 \
 	  $(CHAPTERS)
+
+# ------------------------------------------------------ benchmark, figure --
+
+# Speed figures (a table against in-process baselines; not a test).
+benchmark: setup
+	$(VPY) benchmarks/run.py
+
+# The README's figure, drawn by clarinet_core (Fig. sim09).
+readme-figure: setup
+	$(VPY) -c "from clarinet_core.figures import save_readme_figure; print(save_readme_figure('docs/readme_figure.png'))"
 
 # ----------------------------------------------------------------- clean --
 
