@@ -4,7 +4,7 @@ time-varying blowing pressure* (Almeida, Bergeot, Vergez, Gazengel).
 """
 from .model import F, G, G_inverse, dG
 from .fixed_point import (GAMMA_ST, gamma_st, gamma_ss, fixed_point, dG_fixed,
-                          d2G_fixed, two_state_amplitude, two_state_x,
+                          d2G_fixed, static_growth_iterations, two_state_amplitude, two_state_x,
                           static_bifurcation)
 from .profiles import ramp_profile, interruption_index, uniform_noise
 from .simulation import simulate, simulate_ensemble, iterate_constant

@@ -17,7 +17,7 @@ from ._numeric import check_range, check_zeta, is_mp, check_n_iter
 from .model import G
 
 __all__ = ["GAMMA_ST", "gamma_st", "gamma_ss", "fixed_point", "dG_fixed",
-           "d2G_fixed", "two_state_amplitude", "two_state_x",
+           "d2G_fixed", "static_growth_iterations", "two_state_amplitude", "two_state_x",
            "static_bifurcation"]
 
 #: Static oscillation threshold of the lossless model, γ_st = 1/3 (§2.2).
@@ -136,6 +136,31 @@ def d2G_fixed(gamma, zeta):
     g = np.asarray(gamma, float)
     z = np.asarray(zeta, float)
     return _as_result(-8 * z * (3 * g + 1) / (2 * np.sqrt(g) + (1 - 3 * g) * z) ** 3)
+
+
+def static_growth_iterations(w0, level, gamma, zeta):
+    """Iterations for |x_n - x*| to grow from ``w0`` to ``level`` at constant γ.
+
+    Eq. (sol_stat), ``|w_n| = |w_0| |G'(x*)|^n``, solved for n:
+    ``n = ln(level/|w_0|) / ln|G'(x*(γ))|`` (γ > γ_st, so that |G'| > 1).
+
+    Parameters
+    ----------
+    w0, level : float
+        Initial and final distances to the fixed point, 0 < |w0| < level.
+    gamma : float
+        Constant mouth pressure in (γ_st, 1].
+    zeta : float
+        Embouchure parameter in (0, 1).
+
+    Returns
+    -------
+    float
+    """
+    check_zeta(zeta)
+    check_range("gamma", gamma, GAMMA_ST, 1.0, lo_open=True)
+    check_range("|w0|", abs(float(w0)), 0.0, float(level), lo_open=True, hi_open=True)
+    return math.log(float(level) / abs(float(w0))) / math.log(abs(float(dG_fixed(gamma, zeta))))
 
 
 def two_state_amplitude(gamma, zeta=0.5):

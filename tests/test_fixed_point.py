@@ -69,3 +69,14 @@ def test_period_doubling_where_two_state_multiplier_exceeds_one(g):
     att = cc.static_bifurcation([g], 0.5, n_transient=4000, n_keep=16)[0]
     n_values = len(np.unique(np.round(att, 6)))
     assert (mult > 1) == (n_values > 2)
+
+
+def test_static_growth_iterations_counts_eq_sol_stat():
+    # n = ln(level/w0)/ln|G'(x*)| (Eq. sol_stat) against the iterates of the map
+    g, z, w0 = 0.42, 0.5, 1e-10
+    n_pred = cc.static_growth_iterations(w0, 0.1, g, z)
+    xs = cc.fixed_point(g, z)
+    x = cc.iterate_constant(xs + w0, g, z, 300)
+    assert cc.threshold_iteration(np.abs(x - xs), 0.1) == pytest.approx(n_pred, abs=1.5)
+    with pytest.raises(ValueError, match="gamma"):
+        cc.static_growth_iterations(w0, 0.1, 0.3, z)
