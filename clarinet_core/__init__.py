@@ -4,7 +4,8 @@ time-varying blowing pressure* (Almeida, Bergeot, Vergez, Gazengel).
 """
 from .model import F, G, G_inverse, dG
 from .fixed_point import (GAMMA_ST, gamma_st, gamma_ss, fixed_point, dG_fixed,
-                          d2G_fixed, static_growth_iterations, two_state_amplitude, two_state_x,
+                          d2G_fixed, static_growth_iterations,
+                          static_transient_envelope, two_state_amplitude, two_state_x,
                           static_bifurcation)
 from .profiles import ramp_profile, interruption_index, uniform_noise
 from .simulation import simulate, simulate_ensemble, iterate_constant
@@ -15,4 +16,4 @@ from .envelope import (I_tilde, I_tilde_quadratic, I_integral, log_w_tilde,
                        log_B_integral, log_B_simplified, log_B_erf,
                        log_K_constant, dynamic_threshold)
 from .recipe import (Prediction, predict_envelope, reference_curve,
-                     actual_envelope, threshold_iteration)
+                     actual_envelope, threshold_iteration, observed_threshold)

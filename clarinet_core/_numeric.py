@@ -24,7 +24,7 @@ import numpy as np
 __all__ = [
     "check_zeta", "check_positive", "check_range", "check_digits",
     "check_order", "check_n_iter", "check_sigma", "is_mp", "MATH_OPS",
-    "MPMATH_OPS", "gmpy2_ops", "to_mpf", "to_mpfr", "digits_to_bits",
+    "MPMATH_OPS", "gmpy2_ops", "to_mpf", "to_mpfr", "param_mpfr", "digits_to_bits",
 ]
 
 
@@ -83,6 +83,16 @@ def to_mpfr(x):
         man, exp = x.man_exp
         return gmpy2.mul_2exp(gmpy2.mpfr(man), exp)
     return gmpy2.mpfr(x)
+
+
+def param_mpfr(x):
+    """A parameter as gmpy2.mpfr at the current gmpy2 precision.
+
+    mpmath numbers convert exactly; floats are read as their decimal repr
+    (``1e-4`` means 1/10000, not the nearest binary double), the convention of
+    every high-precision path of the package.
+    """
+    return to_mpfr(x) if isinstance(x, mpmath.mpf) else gmpy2.mpfr(str(x))
 
 
 def to_mpf(x):

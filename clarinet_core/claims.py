@@ -23,7 +23,7 @@ import mpmath
 import numpy as np
 from scipy import optimize
 
-from .envelope import (I_integral, I_tilde, I_tilde_quadratic,
+from .envelope import (I_integral, I_tilde,
                        I_tilde_second_derivative, dynamic_threshold,
                        log_B_erf, log_B_integral, log_B_simplified, log_w_min,
                        n_perturbation_terms)
@@ -31,7 +31,7 @@ from .fixed_point import GAMMA_ST, d2G_fixed, dG_fixed, fixed_point, gamma_ss
 from .invariant import perturbation_taylor, perturbation_terms
 from .model import G
 from .recipe import (actual_envelope, predict_envelope, reference_curve,
-                     threshold_iteration)
+                     threshold_iteration, observed_threshold)
 from .simulation import simulate, simulate_ensemble
 
 __all__ = ["Claim", "REPRODUCED", "DIFFERS", "NOT_CHECKABLE", "all_claims",
@@ -191,14 +191,11 @@ def dyn_bif_thresholds(zeta=0.5, eps=1e-3, gamma0=0.0, x0=0.5, digits=(12, 45, 2
     ``predicted_ideal``.
     """
     obs, nobs, pred = [], [], []
-    n_st = int(math.ceil((GAMMA_ST - gamma0) / eps))
     for d in digits:
         g, x = simulate(zeta, eps, gamma0, x0, n_iter, digits=d)
-        gf = np.array([float(v) for v in g])
-        w = np.abs(np.array([float(v) for v in x]) - np.asarray(fixed_point(gf, zeta)))
-        n = threshold_iteration(w, W_MACRO, start=n_st)
+        n, g_obs = observed_threshold(g, x, zeta, W_MACRO)
         nobs.append(n)
-        obs.append(float(gf[n]) if n is not None else math.nan)
+        obs.append(g_obs if n is not None else math.nan)
         pred.append(dynamic_threshold(zeta, eps, gamma0, sigma=10.0 ** -d))
     ideal = dynamic_threshold(zeta, eps, gamma0, sigma=0.0)
     return dict(digits=tuple(digits), observed=tuple(obs), n_observed=tuple(nobs),
@@ -377,16 +374,13 @@ def precision_vs_noise(zeta=0.5, eps=1e-3, gamma0=0.0, x0=0.5, levels=(5, 12),
     dict: {d: (γ_precision, (mean, std) noise on γ, (mean, std) noise on x)}
     """
     res = {}
-    n_st = int(math.ceil((GAMMA_ST - gamma0) / eps))
     for d in levels:
         g, x = simulate(zeta, eps, gamma0, x0, n_iter, digits=d)
-        gf = np.array([float(v) for v in g])
-        w = np.abs(np.array([float(v) for v in x]) - np.asarray(fixed_point(gf, zeta)))
-        n = threshold_iteration(w, W_MACRO, start=n_st)
+        n, g_obs = observed_threshold(g, x, zeta, W_MACRO)
         s = 10.0 ** -d
         ng = _ensemble_threshold_single(zeta, eps, gamma0, x0, n_iter, s, "gamma", n_runs, seed)
         nx = _ensemble_threshold_single(zeta, eps, gamma0, x0, n_iter, s, "x", n_runs, seed + 1)
-        res[d] = (float(gf[n]) if n is not None else math.nan, ng, nx)
+        res[d] = (g_obs if n is not None else math.nan, ng, nx)
     return res
 
 
@@ -400,7 +394,7 @@ def claim_gamma_st():
     ok = max(abs(r - 1 / 3) for r in roots) < 1e-12
     return Claim("C01", "§2.2", "Static oscillation threshold: G'(x*(γ)) = -1 at γ_st = 1/3, for any ζ",
                  "γ_st = 1/3", roots[1], _verdict(ok), 1e-12,
-                 f"root of G'(x*)+1 for ζ = 0.2, 0.5, 0.8: " + ", ".join(f"{r:.15f}" for r in roots),
+                 "root of G'(x*)+1 for ζ = 0.2, 0.5, 0.8: " + ", ".join(f"{r:.15f}" for r in roots),
                  dict(roots=roots))
 
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 import io
 import time
 
-import matplotlib
 import matplotlib.pyplot as plt
 
 __all__ = ["render_png", "explorer", "zeta_slider", "eps_slider",

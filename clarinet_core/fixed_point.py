@@ -14,10 +14,10 @@ import mpmath
 import numpy as np
 
 from ._numeric import check_range, check_zeta, is_mp, check_n_iter
-from .model import G
+from .model import F, G
 
 __all__ = ["GAMMA_ST", "gamma_st", "gamma_ss", "fixed_point", "dG_fixed",
-           "d2G_fixed", "static_growth_iterations", "two_state_amplitude", "two_state_x",
+           "d2G_fixed", "static_growth_iterations", "static_transient_envelope", "two_state_amplitude", "two_state_x",
            "static_bifurcation"]
 
 #: Static oscillation threshold of the lossless model, γ_st = 1/3 (§2.2).
@@ -163,6 +163,27 @@ def static_growth_iterations(w0, level, gamma, zeta):
     return math.log(float(level) / abs(float(w0))) / math.log(abs(float(dG_fixed(gamma, zeta))))
 
 
+def static_transient_envelope(w0, gamma, zeta, n):
+    """Exponential envelope ``x* ± |w_0| |G'(x*)|^n`` at constant γ (Eq. sol_stat).
+
+    Parameters
+    ----------
+    w0 : float
+        Initial distance to the fixed point.
+    gamma, zeta : float
+        Constant mouth pressure in [0, 1], embouchure parameter in (0, 1).
+    n : array_like
+        Iteration numbers.
+
+    Returns
+    -------
+    (lower, upper) : ndarrays over ``n``
+    """
+    xs = float(fixed_point(gamma, zeta))
+    amp = abs(float(w0)) * np.abs(float(dG_fixed(gamma, zeta))) ** np.asarray(n, float)
+    return xs - amp, xs + amp
+
+
 def two_state_amplitude(gamma, zeta=0.5):
     """Closed-form two-state oscillation of the lossless model (static regime).
 
@@ -200,13 +221,8 @@ def two_state_x(gamma, zeta):
     check_zeta(zeta)
     g = _gamma_arr(gamma)
     half = np.asarray(two_state_amplitude(g, zeta))
-    u = np.asarray(F_at(2 * half, g, zeta))
+    u = np.asarray(F(2 * half, g, zeta))
     return _as_result(u / 2 - half), _as_result(u / 2 + half)
-
-
-def F_at(p, gamma, zeta):
-    from .model import F
-    return F(p, gamma, zeta)
 
 
 def static_bifurcation(gamma, zeta, n_transient=2000, n_keep=16, x0=None):

@@ -39,8 +39,8 @@ import numpy as np
 
 from ._numeric import (MATH_OPS, check_digits, check_order, check_positive,
                        check_range, check_zeta, digits_to_bits, gmpy2_ops,
-                       is_mp, to_mpf, to_mpfr)
-from .fixed_point import GAMMA_ST, dG_fixed, fixed_point, gamma_ss
+                       is_mp, param_mpfr, to_mpf, to_mpfr)
+from .fixed_point import GAMMA_ST, dG_fixed, gamma_ss
 from .model import _G_scalar, _Ginv_scalar
 
 __all__ = ["perturbation_terms", "perturbation_taylor", "invariant_curve",
@@ -334,8 +334,7 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
 
     def _sweeps(series_at, G1, Ginv1):
         vals = [None] * (n_top + 1)
-        lo = n_a if n_a is not None else n_j
-        for n in range(0, lo):
+        for n in range(0, n_a if n_a is not None else n_j):
             vals[n] = series_at(n, order)
         if n_a is not None:
             vals[n_a] = series_at(n_a, k_a)
@@ -356,8 +355,6 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
 
     if digits is None:
         ops = MATH_OPS
-        if (gam[:max(n_a or 0, 1)] <= 0).any() and n_a is not None and n_a > 0:
-            pass
 
         def series_at(n, k):
             if gam[n] <= 0:
@@ -373,8 +370,7 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, digits=None, order=8,
         bits = digits_to_bits(digits)
         with gmpy2.context(gmpy2.get_context(), precision=bits + 16):
             ops = gmpy2_ops()
-            zr = gmpy2.mpfr(str(zeta))
-            g0r, er = gmpy2.mpfr(str(gamma0)), gmpy2.mpfr(str(eps))
+            zr, g0r, er = param_mpfr(zeta), param_mpfr(gamma0), param_mpfr(eps)
             gr = [g0r + n * er for n in range(n_top + 1)]
 
             def series_at(n, k):

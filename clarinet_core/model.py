@@ -23,7 +23,7 @@ import numpy as np
 from ._numeric import (MATH_OPS, MPMATH_OPS, NUMPY_OPS, check_range,
                        check_zeta, gmpy2_ops, is_mp)
 
-__all__ = ["F", "G", "G_inverse", "dG", "pressure_from_x", "flow_from_p"]
+__all__ = ["F", "G", "G_inverse", "dG", "pressure_from_x"]
 
 _MPFR = type(gmpy2.mpfr(0))
 
@@ -65,11 +65,6 @@ def F(p, gamma, zeta):
     out = np.where(d < 0, zeta * (d - 1) * np.sqrt(np.abs(d)),
                    np.where(d <= 1, zeta * (1 - d) * np.sqrt(np.abs(d)), 0.0))
     return out[()] if out.ndim == 0 else out
-
-
-def flow_from_p(p, gamma, zeta):
-    """Alias of :func:`F` (flow ``u`` at pressure ``p``)."""
-    return F(p, gamma, zeta)
 
 
 # --------------------------------------------------------------------------

@@ -28,7 +28,8 @@ from .profiles import interruption_index, ramp_profile
 from .simulation import simulate
 
 __all__ = ["Prediction", "predict_envelope", "reference_curve",
-           "actual_envelope", "threshold_iteration", "EQ141_RATIO"]
+           "actual_envelope", "threshold_iteration", "observed_threshold",
+           "EQ141_RATIO"]
 
 #: w̃⁻(γ_M) < EQ141_RATIO |φ - x*| counts as "≪" (Eq. 141 instead of Eq. 14)
 EQ141_RATIO = 0.1
@@ -71,10 +72,6 @@ class Prediction:
     @property
     def log10_w(self):
         return self.log_w / math.log(10)
-
-
-def _logaddexp(a, b):
-    return np.logaddexp(a, b)
 
 
 def predict_envelope(zeta, eps, gamma0, x0, gamma_M, sigma=0.0, n_iter=None,
@@ -142,7 +139,7 @@ def predict_envelope(zeta, eps, gamma0, x0, gamma_M, sigma=0.0, n_iter=None,
     log_noise = (math.log(sig) + 0.25 * math.log(math.pi / (3 * math.sqrt(3) * z * e))
                  + It / e)                                     # Eq. rec-noise
     log_noise = np.where(gam[nn] >= GAMMA_ST, log_noise, math.log(sig))
-    log_w[N_lin:M + 1] = 0.5 * _logaddexp(2 * log_det, 2 * log_noise)
+    log_w[N_lin:M + 1] = 0.5 * np.logaddexp(2 * log_det, 2 * log_noise)
     growing = "WfunctionPl" if log_det[-1] >= log_noise[-1] else "rec-noise"
     # 3. change of reference at n = M
     lwm = float(log_w[M])
@@ -185,12 +182,10 @@ def reference_curve(zeta, eps, gamma0, n_iter, gamma_M=None, method="series",
     M = n_iter if gamma_M is None else min(interruption_index(eps, gamma0, gamma_M), n_iter)
     if method == "series" and digits:
         with mpmath.workdps(digits):
-            z, e = mpmath.mpf(str(zeta)), mpmath.mpf(str(eps))
-            g0 = mpmath.mpf(str(gamma0))
-            gm = [min(g0 + n * e, mpmath.mpf(str(gamma_M))) if gamma_M is not None else g0 + n * e
-                  for n in range(n_iter + 1)]
-            ref = np.array(list(invariant_curve(np.array(gm, dtype=object), z, e, order)),
-                           dtype=object)
+            z, e, g0 = (mpmath.mpf(str(v)) for v in (zeta, eps, gamma0))
+            gm = np.array([g0 + n * e for n in range(M + 1)], dtype=object)
+            ref = np.empty(n_iter + 1, dtype=object)
+            ref[:M + 1] = list(invariant_curve(gm, z, e, order))
     elif method == "series":
         ref = np.asarray(invariant_curve(gam, zeta, eps, order), float)
     elif method == "accurate":
@@ -240,3 +235,30 @@ def threshold_iteration(w, level=W_MACRO, start=0):
     w = np.asarray(w)
     idx = np.nonzero(w[start:] > level)[0]
     return int(idx[0]) + start if idx.size else None
+
+
+def observed_threshold(gamma, x, zeta, level=W_MACRO):
+    """Observed dynamic threshold of a simulated ramp.
+
+    The first n with γ_n >= γ_st where ``|x_n - x*(γ_n)| > level`` (the
+    oscillation has become macroscopic), as used for Fig.
+    dyn_bif_digramArtRecNo.
+
+    Parameters
+    ----------
+    gamma, x : array_like
+        Output of :func:`clarinet_core.simulate` (float64 or mpmath numbers).
+    zeta : float
+        Embouchure parameter.
+    level : float
+        Macroscopic level (default ``W_MACRO`` = 0.1, as for the noisy
+        :func:`clarinet_core.dynamic_threshold`).
+
+    Returns
+    -------
+    (n, gamma_n) : (int, float), or (None, None) if the level is never reached
+    """
+    g = np.array([float(v) for v in gamma])
+    w = np.abs(np.array([float(v) for v in x]) - np.asarray(fixed_point(g, zeta)))
+    n = threshold_iteration(w, level, start=int(np.searchsorted(g, GAMMA_ST)))
+    return (n, float(g[n])) if n is not None else (None, None)

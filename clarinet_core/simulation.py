@@ -12,7 +12,7 @@ import numpy as np
 
 from ._numeric import (MATH_OPS, check_digits, check_n_iter, check_positive,
                        check_range, check_sigma, check_zeta, digits_to_bits,
-                       gmpy2_ops, to_mpf, to_mpfr)
+                       gmpy2_ops, param_mpfr, to_mpf)
 from .model import _G_array, _G_scalar
 from .profiles import ramp_profile, uniform_noise
 
@@ -94,13 +94,11 @@ def simulate(zeta, eps, gamma0, x0, n_iter, gamma_M=None, sigma=0.0,
     bits = digits_to_bits(digits)
     with gmpy2.context(gmpy2.get_context(), precision=bits + GUARD_BITS):
         ops = gmpy2_ops()
-        z = to_mpfr(mpmath.mpf(zeta)) if isinstance(zeta, mpmath.mpf) else gmpy2.mpfr(str(zeta))
-        g0 = gmpy2.mpfr(str(gamma0)) if not isinstance(gamma0, mpmath.mpf) else to_mpfr(gamma0)
-        e = gmpy2.mpfr(str(eps)) if not isinstance(eps, mpmath.mpf) else to_mpfr(eps)
+        z, g0, e = param_mpfr(zeta), param_mpfr(gamma0), param_mpfr(eps)
         gM = None
         if gamma_M is not None:
-            gM = gmpy2.mpfr(str(gamma_M)) if not isinstance(gamma_M, mpmath.mpf) else to_mpfr(gamma_M)
-        xn = to_mpfr(x0) if isinstance(x0, mpmath.mpf) else gmpy2.mpfr(str(x0))
+            gM = param_mpfr(gamma_M)
+        xn = param_mpfr(x0)
         xs = [xn]
         gs = [g0]
         for n in range(1, n_iter + 1):

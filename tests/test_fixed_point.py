@@ -1,5 +1,4 @@
 """Tests of clarinet_core.fixed_point (§2.2–2.3, App. B.2)."""
-import math
 
 import mpmath
 import numpy as np

@@ -72,13 +72,11 @@ def threshold_comparison(zeta=0.5, eps=1e-3, gamma0=0.0, x0=0.0, digits=60, leve
     """
     a = 10.0 ** (-int(digits))
     g, x = ramp_simulation(zeta, eps, gamma0, x0, digits)
-    w = np.abs(x - np.asarray(cc.fixed_point(g, zeta)))
-    start = int(np.searchsorted(g, cc.GAMMA_ST))
-    n_obs = cc.threshold_iteration(w, level, start=start)
+    n_obs, g_obs = cc.observed_threshold(g, x, zeta, level)
     return dict(a=a,
                 gamma_pred=float(cc.dynamic_threshold(zeta, eps, gamma0, sigma=a)),
                 gamma_pred_noiseless=float(cc.dynamic_threshold(zeta, eps, gamma0)),
-                n_obs=n_obs, gamma_obs=None if n_obs is None else float(g[n_obs]))
+                n_obs=n_obs, gamma_obs=g_obs)
 
 
 def I_difference(zeta=0.5, eps=0.05, gamma_lo=0.1, order=4, n=200):

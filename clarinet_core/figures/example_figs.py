@@ -20,7 +20,6 @@ import math
 from functools import lru_cache
 
 import matplotlib.patches as mpatches
-import mpmath
 import numpy as np
 
 import clarinet_core as cc
@@ -42,53 +41,25 @@ PRED_CLIP = 0.0
 # data
 # --------------------------------------------------------------------------
 def series_reference_mp(zeta, eps, gamma_nodes, gamma_M, M, digits, order=8):
-    """Reference of the actual envelope with the ``order``-term series evaluated
-    at ``digits`` decimal digits (φ_ε(γ_n) for n <= M, x*(γ_M) after).
-
-    :func:`clarinet_core.reference_curve` with ``method="series"`` returns
-    float64 values, whose rounding (~1e-18) hides the amplitudes below 1e-17
-    of Fig. sim09; here the same series is evaluated with mpmath.
+    """The article's reference at ``digits`` digits: the ``order``-term series
+    φ_ε(γ_n) for n <= M, x*(γ_M) after (:func:`clarinet_core.reference_curve`).
 
     Parameters
     ----------
-    gamma_nodes : sequence of mpmath.mpf
-        The simulated γ_n (object array from :func:`clarinet_core.simulate`).
+    gamma_nodes : sequence
+        The simulated γ_n (from :func:`clarinet_core.simulate`); only its
+        first value and length are used.
     """
-    with mpmath.workdps(int(digits)):
-        gm = np.array([mpmath.mpf(v) for v in gamma_nodes[:M + 1]], dtype=object)
-        phi = cc.invariant_curve(gm, mpmath.mpf(zeta), mpmath.mpf(eps), order)
-        phi = np.asarray(phi, dtype=object).ravel()
-        n_tail = len(gamma_nodes) - (M + 1)
-        xs = cc.fixed_point(mpmath.mpf(gamma_M), mpmath.mpf(zeta))
-        return np.concatenate([phi, np.array([xs] * n_tail, dtype=object)])
+    return cc.reference_curve(zeta, eps, float(gamma_nodes[0]), len(gamma_nodes) - 1,
+                              gamma_M=gamma_M, method="series", order=order,
+                              digits=int(digits))
 
 
 def accurate_reference(zeta, eps, gamma0, N, gamma_M, M, digits, order=8):
-    """Invariant orbit to working precision for n <= M, x*(γ_M) after.
-
-    Calls :func:`clarinet_core.invariant_curve_grid` with
-    ``max_order=order``: with the default ``max_order=30`` the forward sweep
-    starts just below γ_st (where an optimally truncated series is most
-    accurate) and the grid falls back to the plain ``order``-term series
-    below that start, i.e. on most of 10 < n < 130 of Fig. sim09; starting
-    the sweep just past the superstable point (what ``max_order=order``
-    selects) gives the orbit to working precision on the whole ramp.
-    """
-    phi = cc.invariant_curve_grid(zeta, eps, gamma0, max(M, 1), digits=digits,
-                                  order=order, max_order=order)
-    if digits:
-        with mpmath.workdps(int(digits)):
-            xs = cc.fixed_point(mpmath.mpf(gamma_M), mpmath.mpf(zeta))
-        tail = np.array([xs] * (N - M), dtype=object)
-        return np.concatenate([np.asarray(phi[:M + 1], dtype=object), tail])
-    return np.concatenate([np.asarray(phi[:M + 1], float),
-                           np.full(N - M, float(cc.fixed_point(gamma_M, zeta)))])
-
-
-def _envelope_mp(x, ref, digits):
-    """|x - ref| computed at ``digits`` digits (see :func:`interrupted_case`)."""
-    with mpmath.workdps(int(digits)):
-        return cc.actual_envelope(x, ref)
+    """Invariant orbit to working precision for n <= M, x*(γ_M) after
+    (:func:`clarinet_core.reference_curve` with ``method="accurate"``)."""
+    return cc.reference_curve(zeta, eps, gamma0, N, gamma_M=gamma_M,
+                              method="accurate", order=order, digits=digits)
 
 
 @lru_cache(maxsize=16)
@@ -104,25 +75,13 @@ def _case(zeta, eps, gamma0, x0, gamma_M, digits, order, n_after, refs):
         # float64 rounding of the series (~1e-18) only matters when the
         # envelope gets near it: evaluate at working precision only then
         tiny = float(np.min(pred.log10_w[pred.N_lin:M + 1])) < -13
-        if digits and tiny:
-            ref = series_reference_mp(zeta, eps, g, gamma_M, M, digits, order)
-            out["w_series"] = _envelope_mp(x, ref, digits)
-        elif digits:
-            ref = cc.reference_curve(zeta, eps, gamma0, N, gamma_M=gamma_M,
-                                     method="series", order=order)
-            with mpmath.workdps(int(digits)):
-                ref = np.array([mpmath.mpf(float(v)) for v in ref], dtype=object)
-                ref[M + 1:] = cc.fixed_point(mpmath.mpf(gamma_M), mpmath.mpf(zeta))
-            out["w_series"] = _envelope_mp(x, ref, digits)
-        else:
-            ref = cc.reference_curve(zeta, eps, gamma0, N, gamma_M=gamma_M,
-                                     method="series", order=order)
-            out["w_series"] = cc.actual_envelope(x, ref)
+        ref = cc.reference_curve(zeta, eps, gamma0, N, gamma_M=gamma_M, method="series",
+                                 order=order, digits=digits if (digits and tiny) else None)
+        out["w_series"] = cc.actual_envelope(x, ref)
         out["ref_series"] = np.asarray(ref, float)
     if "accurate" in refs:
         ref = accurate_reference(zeta, eps, gamma0, N, gamma_M, M, digits, order)
-        out["w_accurate"] = (_envelope_mp(x, ref, digits) if digits
-                             else cc.actual_envelope(x, ref))
+        out["w_accurate"] = cc.actual_envelope(x, ref)
         out["ref_accurate"] = np.asarray(ref, float)
     return out
 

@@ -129,16 +129,8 @@ def fig_F_G(zetas=(0.2, 0.5, 0.8), gamma=0.42, n_points=400, show_rotation=True)
 # --------------------------------------------------------------------------
 # Fig. figEDA:ExTrasCI1ArtRec1
 # --------------------------------------------------------------------------
-def transient_envelope(w0, gamma, zeta, n):
-    """Exponential envelope ``x* ± |w_0| |G'(x*)|^n`` of Eq. (sol_stat).
-
-    Returns
-    -------
-    (lower, upper) : ndarrays over ``n``
-    """
-    xs = float(cc.fixed_point(gamma, zeta))
-    amp = abs(float(w0)) * np.abs(float(cc.dG_fixed(gamma, zeta))) ** np.asarray(n, float)
-    return xs - amp, xs + amp
+#: Eq. (sol_stat) envelope, from the core (kept under its former name)
+transient_envelope = cc.static_transient_envelope
 
 
 def fig_static_transients(gamma=0.42, zeta=0.5, w0s=(1e-2, 1e-5, 1e-10),
