@@ -79,3 +79,14 @@ def test_static_growth_iterations_counts_eq_sol_stat():
     assert cc.threshold_iteration(np.abs(x - xs), 0.1) == pytest.approx(n_pred, abs=1.5)
     with pytest.raises(ValueError, match="gamma"):
         cc.static_growth_iterations(w0, 0.1, 0.3, z)
+
+
+def test_static_transient_envelope_is_eq_sol_stat():
+    # x* ± |w0| |G'(x*)|^n, checked against the iterates while linear (Eq. sol_stat)
+    g, z, w0 = 0.42, 0.5, 1e-10
+    n = np.arange(40)
+    lo, up = cc.static_transient_envelope(w0, g, z, n)
+    xs = cc.fixed_point(g, z)
+    x = cc.iterate_constant(xs + w0, g, z, 39)
+    np.testing.assert_allclose(np.abs(x - xs), up - xs, rtol=1e-3)
+    np.testing.assert_allclose(up - xs, xs - lo)

@@ -83,3 +83,17 @@ def test_series_reference_at_working_precision():
     assert isinstance(ref[100], mpmath.mpf) and isinstance(ref[-1], mpmath.mpf)
     f64 = cc.reference_curve(0.5, 0.005, 1e-4, 200, gamma_M=0.9)
     assert abs(float(ref[100]) - f64[100]) < 1e-15
+
+
+def test_observed_threshold_first_macroscopic_iterate_after_gamma_st():
+    # definition: first n with γ_n >= γ_st and |x_n - x*(γ_n)| > level
+    g, x = cc.simulate(0.5, 1e-2, 0.1, 0.5, 80)
+    n, g_n = cc.observed_threshold(g, x, 0.5, 0.1)
+    w = np.abs(x - cc.fixed_point(g, 0.5))
+    assert g[n] >= 1 / 3 and w[n] > 0.1 and g_n == pytest.approx(g[n])
+    assert not np.any(w[(g >= 1 / 3) & (np.arange(g.size) < n)] > 0.1)
+
+
+def test_observed_threshold_none_when_never_macroscopic():
+    g, x = cc.simulate(0.5, 1e-3, 0.0, 0.0, 200)     # ends at γ = 0.2 < γ_st
+    assert cc.observed_threshold(g, x, 0.5) == (None, None)
