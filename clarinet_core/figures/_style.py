@@ -4,6 +4,11 @@
   cost about 40 % of an explorer update);
 * :func:`axes_for` lets a ``plot_*(data, ax=None)`` function draw on given
   axes or on a new figure, returning ``(fig, ax)`` (libfmp's convention);
+* :func:`illegible_texts` lists what a reader could not read: the book
+  draws at :data:`PX_PER_INCH` CSS pixels per inch into a text column of
+  :data:`COLUMN_PX` pixels, so a figure at most :data:`MAX_WIDTH_IN` wide is
+  shown at its own size, and text of :data:`MIN_TEXT_PT` points or more is
+  at least :data:`MIN_TEXT_PX` pixels tall as displayed (issue 13, point 8);
 * :func:`make_figure` joins a ``*_data`` function and its ``plot_*``
   function into the figure function that the chapter's static cell and its
   explorer both call; the result keeps them as ``.data`` and ``.plot``.
@@ -16,7 +21,25 @@ matplotlib.use(matplotlib.get_backend())  # keep inline backend in notebooks
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["COLORS", "new_figure", "axes_for", "make_figure"]
+__all__ = ["COLORS", "new_figure", "axes_for", "make_figure", "illegible_texts",
+           "MAX_WIDTH_IN", "MIN_TEXT_PT", "PX_PER_INCH"]
+
+#: CSS pixels per figure inch in the book: the inline backend and the
+#: explorers draw at this scale (hi-dpi outputs carry twice as many device
+#: pixels, shown at this size).
+PX_PER_INCH = 100
+#: width of the text column of the HTML book on a 1300 px desktop (the
+#: narrowest of its pages, those with an in-page table of contents)
+COLUMN_PX = 688
+#: widest figure that is shown at its own size (not shrunk) in that column
+MAX_WIDTH_IN = 6.8
+#: smallest text a reader is asked to read, in CSS pixels as displayed
+MIN_TEXT_PX = 10
+#: smallest font size of a figure, in points: 7.5 pt at 100 px per inch is
+#: 10.4 px as displayed (1 pt = 1/72 in)
+MIN_TEXT_PT = 7.5
+assert MIN_TEXT_PT * PX_PER_INCH / 72 >= MIN_TEXT_PX
+assert MAX_WIDTH_IN * PX_PER_INCH <= COLUMN_PX
 
 COLORS = {"sim": "k", "invariant": "k", "fixed": "tab:blue",
           "prediction": "tab:red", "static": "0.6", "noise": "tab:green"}
@@ -24,7 +47,7 @@ COLORS = {"sim": "k", "invariant": "k", "fixed": "tab:blue",
 _MARGINS = dict(left=0.1, right=0.97, bottom=0.12, top=0.91, wspace=0.25, hspace=0.3)
 
 
-def new_figure(nrows=1, ncols=1, width=7.0, height=4.0, margins=None, **kw):
+def new_figure(nrows=1, ncols=1, width=MAX_WIDTH_IN, height=4.0, margins=None, **kw):
     """A figure of the book's default look, with fixed margins.
 
     Parameters
@@ -32,7 +55,8 @@ def new_figure(nrows=1, ncols=1, width=7.0, height=4.0, margins=None, **kw):
     nrows, ncols : int
         Grid of axes.
     width, height : float
-        Size in inches.
+        Size in inches; ``width`` at most :data:`MAX_WIDTH_IN` (the text
+        column), so that the figure is not shrunk on the page.
     margins : dict, optional
         ``left``, ``right``, ``bottom``, ``top``, ``wspace``, ``hspace`` of
         :meth:`matplotlib.figure.Figure.subplots_adjust`.
@@ -43,7 +67,17 @@ def new_figure(nrows=1, ncols=1, width=7.0, height=4.0, margins=None, **kw):
     Returns
     -------
     (fig, ax)
+
+    Raises
+    ------
+    ValueError
+        If ``width`` is not in (0, MAX_WIDTH_IN] or ``height`` is not positive.
     """
+    if not 0 < width <= MAX_WIDTH_IN:
+        raise ValueError(f"width must lie in (0, {MAX_WIDTH_IN}] inches (the book's text "
+                         f"column), got {width!r}")
+    if not height > 0:
+        raise ValueError(f"height must be positive (inches), got {height!r}")
     fig, ax = plt.subplots(nrows, ncols, figsize=(width, height), **kw)
     fig.subplots_adjust(**{**_MARGINS, **(margins or {})})
     return fig, ax
@@ -63,6 +97,52 @@ def axes_for(ax, nrows=1, ncols=1, **figure_kw):
     if axes.size != n:
         raise ValueError(f"ax must hold {n} axes, got {axes.size}")
     return axes[0].figure, axes.reshape((nrows, ncols)) if nrows > 1 and ncols > 1 else axes
+
+
+#: padding around the tight bounding box of the inline backend's PNG (inches)
+PAD_IN = 0.1
+
+
+def displayed_width_in(fig):
+    """Width of ``fig`` as the book shows it, in inches: the inline backend
+    saves the tight bounding box of what is drawn (text sticking out of the
+    figure included) plus :data:`PAD_IN` on each side."""
+    fig.canvas.draw()
+    return fig.get_tightbbox(fig.canvas.get_renderer()).width + 2 * PAD_IN
+
+
+def illegible_texts(fig, min_pt=MIN_TEXT_PT, max_width_in=COLUMN_PX / PX_PER_INCH):
+    """The texts of ``fig`` that would be too small as displayed in the book.
+
+    The figure is drawn first (tick labels exist only once drawn). A figure
+    shown wider than ``max_width_in`` (:func:`displayed_width_in`) is shrunk
+    to the column, so its texts count at that scale.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    min_pt : float
+        Smallest legible size, in points at the figure's own size.
+    max_width_in : float
+        Width of the column, in inches (688 px at 100 px per inch).
+
+    Returns
+    -------
+    list of (str, float)
+        ``(text, displayed size in points)`` of each visible, non-empty text
+        below ``min_pt``; empty when every text is legible.
+    """
+    from matplotlib.text import Text
+
+    scale = min(1.0, max_width_in / displayed_width_in(fig))
+    small = []
+    for t in fig.findobj(Text):
+        if not t.get_visible() or not t.get_text().strip():
+            continue
+        size = t.get_fontsize() * scale
+        if size < min_pt - 1e-9:
+            small.append((t.get_text(), round(size, 2)))
+    return small
 
 
 def make_figure(data, plot, label):

@@ -92,7 +92,7 @@ def plot_atlas(data, ax=None, vmax=0.1):
     """
     from matplotlib.colors import TwoSlopeNorm
     if ax is None:
-        fig, ax = new_figure(width=7.0, height=4.8)
+        fig, ax = new_figure(width=6.8, height=4.8)
     else:
         fig = ax.figure
     eps, sig = np.array(data["eps"]), np.array(data["sigma"])
@@ -106,12 +106,12 @@ def plot_atlas(data, ax=None, vmax=0.1):
         for j in range(sig.size):
             if np.isfinite(diff[i, j]):
                 ax.text(ls[j], le[i], f"{diff[i, j]:+.3f}", ha="center", va="center",
-                        fontsize=6, color="k" if abs(diff[i, j]) < 0.6 * vmax else "w")
-    fig.colorbar(m, ax=ax, label="γ_dt simulated − predicted", extend="both")
+                        fontsize=7.5, color="k" if abs(diff[i, j]) < 0.6 * vmax else "w")
+    fig.colorbar(m, ax=ax, label="$\\gamma_{dt}$ simulated − predicted", extend="both")
     ax.set_xlabel("log10 σ (noise on x)")
     ax.set_ylabel("log10 ε")
     ax.set_title(f"{data['n_runs']} float64 runs per point, ζ = {data['fixed']['zeta']}, "
-                 f"γ_0 = {data['fixed']['gamma0']}, x_0 = {data['fixed']['x0']}", fontsize=9)
+                 f"$\\gamma_0$ = {data['fixed']['gamma0']}, $x_0$ = {data['fixed']['x0']}", fontsize=9)
     return fig, ax
 
 
@@ -141,7 +141,7 @@ def plot_atlas_slices(data, rows=None, ax=None):
     (fig, ax)
     """
     if ax is None:
-        fig, ax = new_figure(width=7.0, height=4.2)
+        fig, ax = new_figure(width=6.8, height=4.2)
     else:
         fig = ax.figure
     eps, sig = np.array(data["eps"]), np.array(data["sigma"])
@@ -158,6 +158,6 @@ def plot_atlas_slices(data, rows=None, ax=None):
     ax.axhline(cc.GAMMA_ST, color="0.6", lw=0.8)
     ax.set_xscale("log")
     ax.set_xlabel("σ (noise on x)")
-    ax.set_ylabel("γ_dt")
-    ax.legend(fontsize=7, ncol=2)
+    ax.set_ylabel("$\\gamma_{dt}$")
+    ax.legend(fontsize=8, ncol=2)
     return fig, ax

@@ -58,7 +58,7 @@ def profiles_data(gamma_M=0.8, tau=300.0, n_iter=1500):
     user = np.clip(at.exponential_attack(gamma_M, tau, n_iter)
                    * (1 + 0.02 * np.sin(np.arange(n_iter + 1) / 40.0)), 0, 1)
     return {"linear ramp": at.linear_ramp(gamma_M / n_iter, 0.0, n_iter),
-            f"interrupted ramp (γ_M at n = {n_reach})": at.equivalent_ramp(gamma_M, n_reach, n_iter),
+            f"interrupted ramp ($\\gamma_M$ at n = {n_reach})": at.equivalent_ramp(gamma_M, n_reach, n_iter),
             f"exponential, τ = {tau:g}": at.exponential_attack(gamma_M, tau, n_iter),
             f"raised cosine, rise {n_reach}": at.raised_cosine_attack(gamma_M, n_reach, n_iter),
             "user array (exponential × wobble)": at.user_profile(np.maximum.accumulate(user))}
@@ -72,15 +72,15 @@ def plot_profiles(data, ax=None):
     (fig, ax)
     """
     if ax is None:
-        fig, ax = new_figure(width=7.0, height=3.4)
+        fig, ax = new_figure(width=6.8, height=3.4)
     else:
         fig = ax.figure
     for label, g in data.items():
         ax.plot(np.arange(g.size), g, label=label)
     ax.axhline(cc.GAMMA_ST, color=COLORS["static"], lw=0.8)
     ax.set_xlabel("n (round trips)")
-    ax.set_ylabel("γ_n")
-    ax.legend(fontsize=7)
+    ax.set_ylabel("$\\gamma_n$")
+    ax.legend(fontsize=8)
     return fig, ax
 
 
@@ -150,11 +150,11 @@ def plot_attack_comparison(data, ax=None):
     (fig, ax)
     """
     if ax is None:
-        fig, ax = new_figure(2, 1, width=7.5, height=6.0, sharex=True)
+        fig, ax = new_figure(2, 1, width=6.8, height=5.6, sharex=True)
     else:
         fig = ax[0].figure
     colours = {"exponential": "tab:red", "ramp": "tab:blue"}
-    labels = {"exponential": "exponential attack", "ramp": "linear ramp (same γ_M)"}
+    labels = {"exponential": "exponential attack", "ramp": "linear ramp (same $\\gamma_M$)"}
     for key in ("exponential", "ramp"):
         d = data[key]
         n = np.arange(d["gamma"].size)
@@ -167,26 +167,26 @@ def plot_attack_comparison(data, ax=None):
             ax[1].plot(n, lw, color=c, lw=1.2, alpha=0.7,
                        label=f"{labels[key]}: simulated |x − φ|")
         ax[1].plot(n, d["log10_pred"], color=c, ls="--", lw=1.5,
-                   label="prediction √(A+B) from N_lin")
+                   label="prediction √(A+B) from $N_{lin}$")
         st = np.where(n > d["n_st"], d["log10_pred_st"], np.nan)
-        ax[1].plot(n, st, color=c, ls=":", lw=2.0, label="prediction from γ_st")
+        ax[1].plot(n, st, color=c, ls=":", lw=2.0, label="prediction from $\\gamma_{st}$")
         if d["n_dt"] is not None:
             ax[0].axvline(d["n_dt"], color=c, ls=":", lw=1)
             ax[1].axvline(d["n_dt"], color=c, ls=":", lw=1)
         if d["onset_sim"] is not None:
             ax[1].plot(d["onset_sim"], math.log10(0.005), "o", color=c, ms=6)
     ax[0].axhline(cc.GAMMA_ST, color=COLORS["static"], lw=0.8)
-    ax[0].text(2, cc.GAMMA_ST + 0.01, "γ_st", color="0.4")
-    ax[0].set_ylabel("γ_n")
+    ax[0].text(2, cc.GAMMA_ST + 0.01, "$\\gamma_{st}$", color="0.4")
+    ax[0].set_ylabel("$\\gamma_n$")
     ax[0].legend(loc="lower right", fontsize=8)
     p = data["params"]
-    ax[0].set_title(f"ζ = {p['zeta']}, γ_M = {p['gamma_M']}, τ = {p['tau']:g}, "
-                    f"{p['digits'] or 'float64'} digits (dotted: predicted γ_dt; "
+    ax[0].set_title(f"ζ = {p['zeta']}, $\\gamma_M$ = {p['gamma_M']}, τ = {p['tau']:g}, "
+                    f"{p['digits'] or 'float64'} digits (dotted: predicted $\\gamma_{{dt}}$; "
                     "dots: simulated onset)", fontsize=9)
     ax[1].set_ylim(max(-2.2 - (p["digits"] or 16), -240), 1)
     ax[1].set_xlabel("n (round trips)")
-    ax[1].set_ylabel("log10 |w_n|")
-    ax[1].legend(loc="lower left", fontsize=7, ncol=2)
+    ax[1].set_ylabel("log10 $|w_n|$")
+    ax[1].legend(loc="lower left", fontsize=8, ncol=2)
     return fig, ax
 
 
@@ -269,7 +269,7 @@ def plot_threshold_vs_tau(data, ax=None):
     (fig, ax)
     """
     if ax is None:
-        fig, ax = new_figure(width=7.0, height=4.2)
+        fig, ax = new_figure(width=6.8, height=4.2)
     else:
         fig = ax.figure
     colours = {200: "k", 12: "tab:orange"}
@@ -280,12 +280,12 @@ def plot_threshold_vs_tau(data, ax=None):
         val = lambda k: np.array([np.nan if r[k] is None else r[k] for r in rows], float)
         ax.plot(taus, val("gamma_onset_sim"), "o", color=c, label=f"simulated onset, {d} digits")
         ax.plot(taus, val("gamma_onset_pred"), "-", color=c,
-                label=f"predicted onset, {d} digits (start at N_lin)")
+                label=f"predicted onset, {d} digits (start at $N_{{lin}}$)")
         ax.plot(taus, val("gamma_onset_pred_st"), ":", color=c,
-                label=f"predicted onset, {d} digits (start at γ_st)")
+                label=f"predicted onset, {d} digits (start at $\\gamma_{{st}}$)")
     rows = [r for r in data["rows"] if r["digits"] == data["digits"][0]]
     ax.plot(taus, [np.nan if r["gamma_dt"] is None else r["gamma_dt"] for r in rows],
-            "--", color="tab:red", label="dynamic threshold γ_dt (noiseless theory)")
+            "--", color="tab:red", label="dynamic threshold $\\gamma_{dt}$ (noiseless theory)")
     ax.axhline(cc.GAMMA_ST, color=COLORS["static"], lw=0.8)
     ax.set_xscale("log")
     from matplotlib.ticker import NullFormatter
@@ -293,7 +293,7 @@ def plot_threshold_vs_tau(data, ax=None):
     ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel("τ (round trips)")
     ax.set_ylabel("γ at the onset")
-    ax.legend(fontsize=7, loc="best")
+    ax.legend(fontsize=8, loc="best")
     return fig, ax
 
 
@@ -309,32 +309,32 @@ def fig_attack_explorer(tau=300.0, gamma_M=0.8, zeta=0.5, sigma=1e-6, x0=0.0,
     matplotlib.figure.Figure
     """
     if not gamma_M > cc.GAMMA_ST + 0.02:
-        raise ValueError(f"gamma_M = {gamma_M} must exceed γ_st + 0.02 = {cc.GAMMA_ST + 0.02:.3f}")
+        raise ValueError(f"gamma_M = {gamma_M} must exceed gamma_st + 0.02 = {cc.GAMMA_ST + 0.02:.3f}")
     N = int(min(6 * tau, 6000))
     g = at.exponential_attack(gamma_M, tau, N)
     x = cc.simulate_profile(zeta, g[1:], x0, sigma=sigma, seed=seed, noise_on=noise_on)
     w, _ = _actual_envelope(zeta, g, x, None)
     p = at.predict_profile(zeta, g, x0, sigma=sigma, noise_on=noise_on)
-    fig, ax = new_figure(2, 1, width=7.0, height=5.0, sharex=True)
+    fig, ax = new_figure(2, 1, width=6.8, height=5.0, sharex=True)
     n = np.arange(N + 1)
     ax[0].plot(n, x, ",", color=COLORS["sim"])
-    ax[0].plot(n, g, color="tab:red", label="γ_n")
-    ax[0].plot(n, cc.fixed_point(g, zeta), color=COLORS["fixed"], lw=0.8, label="x*(γ_n)")
-    ax[0].set_ylabel("x_n, γ_n")
+    ax[0].plot(n, g, color="tab:red", label="$\\gamma_n$")
+    ax[0].plot(n, cc.fixed_point(g, zeta), color=COLORS["fixed"], lw=0.8, label="x*($\\gamma_n$)")
+    ax[0].set_ylabel("$x_n$, $\\gamma_n$")
     ax[0].legend(fontsize=8, loc="lower right")
     with np.errstate(divide="ignore"):
         ax[1].plot(n, np.log10(w), color=COLORS["sim"], lw=0.7, label="simulated |x − φ|")
     ax[1].plot(n, p.log10_w, color=COLORS["prediction"], ls="--", label="predicted √(A+B)")
     on = at.onset_index(x)
     if p.n_dt is not None:
-        ax[1].axvline(p.n_dt, color="tab:red", ls=":", lw=1, label=f"γ_dt = {p.gamma_dt:.3f}")
+        ax[1].axvline(p.n_dt, color="tab:red", ls=":", lw=1, label=f"$\\gamma_{{dt}}$ = {p.gamma_dt:.3f}")
     if on is not None:
         ax[1].axvline(on, color="k", ls=":", lw=1, label=f"simulated onset n = {on}")
     ax[1].set_ylim(-20, 1)
     ax[1].set_xlabel("n")
-    ax[1].set_ylabel("log10 |w_n|")
-    ax[1].legend(fontsize=7, loc="lower right")
-    ax[0].set_title(f"τ = {tau:g}, γ_M = {gamma_M:.2f}, ζ = {zeta:.2f}, σ = {sigma:.1e} (on γ), float64",
+    ax[1].set_ylabel("log10 $|w_n|$")
+    ax[1].legend(fontsize=8, loc="lower right")
+    ax[0].set_title(f"τ = {tau:g}, $\\gamma_M$ = {gamma_M:.2f}, ζ = {zeta:.2f}, σ = {sigma:.1e} (on γ), float64",
                     fontsize=9)
     return fig
 

@@ -90,8 +90,8 @@ def plot_invariant_curve_zoom(data, ax=None):
     -------
     (fig, (ax, az))
     """
-    fig, (ax, az) = axes_for(ax, 1, 2, width=10.0, height=4.3,
-                             margins=dict(left=0.07, right=0.98, wspace=0.3))
+    fig, (ax, az) = axes_for(ax, 1, 2, width=6.8, height=3.6,
+                             margins=dict(left=0.1, right=0.98, top=0.84, wspace=0.38))
     P = data["params"]
     g, x, order = data["gamma"], data["x"], P["order"]
     ax.plot(g, x, ls="none", marker=".", ms=2.5, color=COLORS["sim"], label="iterates xₙ", zorder=3)
@@ -106,16 +106,16 @@ def plot_invariant_curve_zoom(data, ax=None):
             label=fr"invariant curve $\varphi_\varepsilon$ (order {order})")
     (w_lo, w_hi), (y_lo, y_hi) = data["window"], data["ylim_window"]
     az.set(xlim=(w_lo, w_hi), ylim=(y_lo, y_hi), xlabel="γₙ", ylabel="xₙ",
-           title=f"(b) zoom, {P['n_zoom']} iterations around γ = {P['gamma_zoom']:g}")
+           title=f"(b) {P['n_zoom']} iterations near γ = {P['gamma_zoom']:g}")
     az.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3), useOffset=True)
     ax.add_patch(Rectangle((w_lo, y_lo), w_hi - w_lo, y_hi - y_lo, fill=False, ec="tab:red", lw=1.5))
     ax.plot([P["gamma_zoom"]], [(y_lo + y_hi) / 2], ls="none", marker="o", ms=12, mfc="none",
             mec="tab:red", mew=1.5)
     ax.annotate("zoom (b)", (w_hi, y_hi), xytext=(w_hi + 0.05, y_hi + 0.12),
                 color="tab:red", arrowprops=dict(arrowstyle="->", color="tab:red"))
-    ax.set(xlim=(0, 1), ylim=(-0.55, 0.55), xlabel="γₙ", ylabel="xₙ",
-           title=f"(a) ζ = {P['zeta']:g}, ε = {P['eps']:g}, γ₀ = {P['gamma0']:g}, x₀ = {P['x0']:g}, "
-                 f"{P['digits']} digits")
+    ax.set(xlim=(0, 1), ylim=(-0.55, 0.55), xlabel="γₙ", ylabel="xₙ", title="(a) the whole ramp")
+    fig.suptitle(f"ζ = {P['zeta']:g}, ε = {P['eps']:g}, γ₀ = {P['gamma0']:g}, x₀ = {P['x0']:g}, "
+                 f"{P['digits']} digits", fontsize=10)
     ax.legend(loc="lower left", fontsize=8)
     az.legend(loc="best", fontsize=8)
     return fig, (ax, az)
@@ -184,7 +184,7 @@ def plot_base_curve(data, ax=None):
     -------
     (fig, (ax, ad))
     """
-    fig, (ax, ad) = axes_for(ax, 2, 1, width=7.0, height=5.6,
+    fig, (ax, ad) = axes_for(ax, 2, 1, width=6.8, height=5.6,
                              margins=dict(left=0.11, bottom=0.09, top=0.95, hspace=0.5),
                              gridspec_kw={"height_ratios": [2.2, 1]})
     P = data["params"]
@@ -271,7 +271,7 @@ def plot_dynamic_bifurcation(data, ax=None):
     """
     k = len(data["panels"])
     H = 1.6 + 2.2 * k
-    fig, axes = axes_for(ax, k, 1, width=7.5, height=H,
+    fig, axes = axes_for(ax, k, 1, width=6.8, height=H,
                          margins=dict(left=0.1, bottom=1.15 / H, top=1 - 0.65 / H, hspace=0.4),
                          sharex=True)
     axes = np.atleast_1d(axes)
@@ -294,7 +294,7 @@ def plot_dynamic_bifurcation(data, ax=None):
                     f"observed {obs_txt}")
     axes[-1].set(xlim=(0, 1), xlabel="γ")
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", fontsize=7.5, ncol=3, frameon=False)
+    fig.legend(handles, labels, loc="lower center", fontsize=8, ncol=3, frameon=False)
     P = data["params"]
     fig.suptitle(f"ζ = {P['zeta']:g}, ε = {P['eps']:g}, γ₀ = {P['gamma0']:g}, x₀ = {P['x0']:g}",
                  fontsize=10, y=1 - 0.12 / H)

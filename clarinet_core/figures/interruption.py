@@ -82,7 +82,7 @@ def plot_interrupted_ramp(data, ax=None):
     show = lw <= PRED_CLIP
     show[:p.N_lin] = False
     ref = c["ref_accurate"] if reference == "accurate" else c["ref_series"]
-    fig, (a, b) = axes_for(ax, 2, 1, width=7.0, height=6.6, sharex=True,
+    fig, (a, b) = axes_for(ax, 2, 1, width=6.8, height=6.6, sharex=True,
                            margins=dict(left=0.11, right=0.97, bottom=0.08, top=0.95, hspace=0.15))
     a.plot(n, c["x"], ".", color=COLORS["sim"], ms=3, label="$x_n$ (simulation)")
     a.plot(n, ref, "--", color=COLORS["invariant"], lw=0.8,

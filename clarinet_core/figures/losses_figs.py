@@ -58,7 +58,7 @@ def gamma_st_data(zetas=(0.2, 0.35, 0.5, 0.8), n=120):
 
 def plot_gamma_st(data, ax=None, lam=None, zeta=None):
     """γ_st against λ for several ζ (solid), first-order expansion (dotted)."""
-    fig, ax = _ax(ax, width=7.0, height=4.0)
+    fig, ax = _ax(ax, width=6.8, height=4.0)
     colors = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
     for c, (z, d) in zip(colors, data.items()):
         ax.plot(d["lam"], d["gamma_st"], color=c, label=f"ζ = {z:g}")
@@ -71,7 +71,7 @@ def plot_gamma_st(data, ax=None, lam=None, zeta=None):
             pass
     ax.axhline(1 / 3, color=COLORS["static"], lw=0.8)
     ax.set_xlabel("λ (reflection per round trip)")
-    ax.set_ylabel("γ_st")
+    ax.set_ylabel("$\\gamma_{st}$")
     ax.set_ylim(0.3, 1.0)
     ax.set_xlim(min(d["lam_min"] for d in data.values()), 1.0)
     ax.legend(fontsize=8)
@@ -103,7 +103,7 @@ def I_tilde_data(zeta=0.5, lams=(1.0, 0.95, 0.9), eps=0.05, order=4, n=160):
 
 def plot_I_tilde(data, ax=None, gamma0=None):
     """Ĩ (solid), I (dashed) and the quadratic Ĩ (dotted) for each λ."""
-    fig, ax = _ax(ax, width=7.0, height=4.0)
+    fig, ax = _ax(ax, width=6.8, height=4.0)
     for la, d in data["curves"].items():
         c = LAM_STYLE.get(la, None)
         ax.plot(d["gamma"], d["I_tilde"], color=c, label=f"Ĩ, λ = {la:g}")
@@ -117,7 +117,7 @@ def plot_I_tilde(data, ax=None, gamma0=None):
     ax.set_xlabel("γ")
     ax.set_ylabel("Ĩ(γ), I(γ)")
     ax.legend(fontsize=8)
-    ax.set_title(f"ζ = {data['zeta']:g}; dashed: I along φ_ε (ε = {data['eps']:g}, "
+    ax.set_title(f"ζ = {data['zeta']:g}; dashed: I along $\\varphi_\\varepsilon$ (ε = {data['eps']:g}, "
                  f"{data['order']} terms); dotted: quadratic Ĩ", fontsize=9)
     return fig, ax
 
@@ -172,7 +172,9 @@ def plot_dyn_bif(data, ax=None):
     """x_n against γ_n at each precision over the static diagram."""
     runs = data["runs"]
     if ax is None:
-        fig, axes = new_figure(1, len(runs), width=10.0, height=3.6, sharey=True)
+        fig, axes = new_figure(len(runs), 1, width=6.8, height=1.2 + 1.8 * len(runs),
+                               sharex=True, margins=dict(left=0.1, right=0.72, bottom=0.08,
+                                                         top=0.93, hspace=0.25))
     else:
         axes = np.atleast_1d(ax)
         fig = axes[0].figure
@@ -180,17 +182,17 @@ def plot_dyn_bif(data, ax=None):
     for a, r in zip(np.atleast_1d(axes), runs):
         a.plot(np.repeat(gs, st.shape[1]), st.ravel(), ".", ms=1.5, color=COLORS["static"])
         a.plot(r["gamma"], r["x"], ".", ms=1.0, color=COLORS["sim"])
-        a.axvline(data["gamma_st"], color=COLORS["fixed"], lw=0.8, label="γ_st")
+        a.axvline(data["gamma_st"], color=COLORS["fixed"], lw=0.8, label="$\\gamma_{st}$")
         if math.isfinite(r["predicted"]):
             a.axvline(r["predicted"], color=COLORS["prediction"], lw=1, ls="--",
-                      label=f"γ_dt theory {r['predicted']:.3f}")
+                      label=f"$\\gamma_{{dt}}$ theory {r['predicted']:.3f}")
         if math.isfinite(r["gamma_onset"]):
             a.axvline(r["gamma_onset"], color="tab:green", lw=1, ls=":",
                       label=f"onset {r['gamma_onset']:.3f}")
-        a.set_title(f"a = 1e-{r['digits']}", fontsize=9)
-        a.set_xlabel("γ")
-        a.legend(fontsize=7, loc="upper left")
-    np.atleast_1d(axes)[0].set_ylabel("x_n")
+        a.set_title(f"a = 1e-{r['digits']}", fontsize=9, loc="left")
+        a.set_ylabel("$x_n$")
+        a.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    np.atleast_1d(axes)[-1].set_xlabel("γ")
     fig.suptitle(f"ζ = {data['zeta']:g}, λ = {data['lam']:g}, ε = {data['eps']:g}"
                  + (f", σ = {data['sigma']:.1e} on x" if data["sigma"] else ""), fontsize=9)
     return fig, axes
@@ -220,32 +222,32 @@ def interrupted_data(zeta=0.5, lam=0.95, eps=0.01, gamma0=1e-4, x0=0.5, gamma_M=
 def plot_interrupted(data, ax=None):
     """(a) x_n with the reference; (b) log10 |w_n| actual and predicted."""
     if ax is None:
-        fig, axes = new_figure(2, 1, width=7.0, height=5.5, sharex=True)
+        fig, axes = new_figure(2, 1, width=6.8, height=5.5, sharex=True)
     else:
         axes = ax
         fig = axes[0].figure
     P, A = data["pred"], data["act"]
     n = P.n
     k0 = P.N_lin
-    axes[0].plot(n, A["x"], ".", ms=2, color=COLORS["sim"], label="x_n")
+    axes[0].plot(n, A["x"], ".", ms=2, color=COLORS["sim"], label="$x_n$")
     axes[0].plot(n[k0:], A["phi"][k0:], color=COLORS["fixed"], lw=1,
-                 label="φ_ε (invariant orbit), then x*(γ_M)")
+                 label="$\\varphi_\\varepsilon$ (invariant orbit), then x*($\\gamma_M$)")
     axes[0].set_ylim(-0.7, 0.7)
     axes[0].axvline(P.M, color="0.5", lw=0.6)
-    axes[0].set_ylabel("x_n")
+    axes[0].set_ylabel("$x_n$")
     axes[0].legend(fontsize=8)
     with np.errstate(divide="ignore"):
         axes[1].plot(n[P.N_lin:], np.log10(A["w"][P.N_lin:]), ".", ms=2, color=COLORS["sim"],
-                     label="actual |x_n - reference|")
+                     label="actual |$x_n$ - reference|")
     lw = np.where(P.log10_w < 0.5, P.log10_w, np.nan)
     axes[1].plot(n[P.N_lin:], lw[P.N_lin:], color=COLORS["prediction"], label="recipe (Fig. algo)")
     axes[1].axvline(P.M, color="0.5", lw=0.6)
     axes[1].set_ylim(min(-20, np.nanmin(lw[P.N_lin:]) - 2), 1)
     axes[1].set_xlabel("n")
-    axes[1].set_ylabel("log10 |w_n|")
+    axes[1].set_ylabel("log10 $|w_n|$")
     axes[1].legend(fontsize=8)
-    fig.suptitle(f"ζ = {data['zeta']:g}, λ = {data['lam']:g} (γ_st = {data['gamma_st']:.4f}), "
-                 f"ε = {data['eps']:g}, γ_M = {data['gamma_M']:g}, {data['digits']} digits",
+    fig.suptitle(f"ζ = {data['zeta']:g}, λ = {data['lam']:g} ($\\gamma_{{st}}$ = {data['gamma_st']:.4f}), "
+                 f"ε = {data['eps']:g}, $\\gamma_M$ = {data['gamma_M']:g}, {data['digits']} digits",
                  fontsize=9)
     return fig, axes
 
@@ -300,22 +302,22 @@ def gamma_dt_data(zeta=0.5, eps=1e-3, gamma0=0.0, lams=None, digits=(12, 45, 200
 
 def plot_gamma_dt(data, ax=None):
     """γ_dt against λ: lines = theory, markers = simulated onsets."""
-    fig, ax = _ax(ax, width=7.0, height=4.2)
+    fig, ax = _ax(ax, width=6.8, height=4.2)
     lam = data["lam"]
-    ax.plot(lam, data["gamma_st"], color=COLORS["fixed"], label="γ_st (static)")
-    ax.plot(lam, data["ideal"], color="k", lw=2, label="γ_dt, no noise")
+    ax.plot(lam, data["gamma_st"], color=COLORS["fixed"], label="$\\gamma_{st}$ (static)")
+    ax.plot(lam, data["ideal"], color="k", lw=2, label="$\\gamma_{dt}$, no noise")
     colors = ["tab:green", "tab:orange", "tab:red"]
     marks = ["s", "^", "o"]
     for c, m, (d, th) in zip(colors, marks, data["theory"].items()):
-        ax.plot(lam, th, "--", color=c, label=f"γ_dt theory, a = 1e-{d}")
+        ax.plot(lam, th, "--", color=c, label=f"$\\gamma_{{dt}}$ theory, a = 1e-{d}")
         ax.plot(lam, data["sim"][d], m, color=c, mfc="none", label=f"simulated, {d} digits")
     ax.axhline(1.0, color="0.6", lw=0.6)
     ax.set_xlabel("λ")
     ax.set_ylabel("γ")
     ax.set_ylim(0.3, 1.02)
     ax.invert_xaxis()
-    ax.legend(fontsize=7, ncol=2)
-    ax.set_title(f"ζ = {data['zeta']:g}, ε = {data['eps']:g}, γ_0 = {data['gamma0']:g}, x_0 = 0"
+    ax.legend(fontsize=8, ncol=2)
+    ax.set_title(f"ζ = {data['zeta']:g}, ε = {data['eps']:g}, $\\gamma_0$ = {data['gamma0']:g}, $x_0$ = 0"
                  + (f", σ = {data['sigma']:.1e}" if data["sigma"] else ""), fontsize=9)
     return fig, ax
 
@@ -369,19 +371,19 @@ def static_diagram_data(zeta=0.5, lam=0.9, gamma_max=2.5, n=250):
 
 def plot_static_diagram(data, ax=None):
     """x values of the attractor against γ; vertical lines at γ_st, γ_b, γ_ext."""
-    fig, ax = _ax(ax, width=7.0, height=4.0)
+    fig, ax = _ax(ax, width=6.8, height=4.0)
     g, a = data["gamma"], data["attractor"]
     ax.plot(np.repeat(g, a.shape[1]), a.ravel(), ".", ms=1.5, color=COLORS["sim"], label="attractor")
     ax.plot(g, data["fixed"], color=COLORS["fixed"], lw=0.8, label="x* (fixed point)")
-    for key, lab, ls in (("gamma_st", "γ_st", "-"), ("gamma_beating", "γ_b (beating)", "--"),
-                         ("gamma_ext", "γ_ext (extinction)", ":")):
+    for key, lab, ls in (("gamma_st", "$\\gamma_{st}$", "-"), ("gamma_beating", "$\\gamma_b$ (beating)", "--"),
+                         ("gamma_ext", "$\\gamma_{ext}$ (extinction)", ":")):
         v = data[key]
         if math.isfinite(v) and v <= g[-1]:
             ax.axvline(v, color=COLORS["prediction"], ls=ls, lw=1, label=f"{lab} = {v:.4f}")
     ax.axvline(1.0, color="0.6", lw=0.6)
     ax.set_xlabel("γ (constant)")
     ax.set_ylabel("x")
-    ax.legend(fontsize=7, loc="lower left")
+    ax.legend(fontsize=8, loc="lower left")
     ax.set_title(f"static bifurcation diagram, ζ = {data['zeta']:g}, λ = {data['lam']:g} "
                  "(rising sweep)", fontsize=9)
     return fig, ax

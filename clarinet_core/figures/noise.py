@@ -88,7 +88,7 @@ def plot_noise_envelopes(data, ax=None):
     (fig, ax)
     """
     P, g, L = data["params"], data["gamma"], data["log10"]
-    fig, ax = axes_for(ax, width=7.0, height=4.4, margins=dict(left=0.1, bottom=0.12, top=0.93))
+    fig, ax = axes_for(ax, width=6.8, height=4.4, margins=dict(left=0.1, bottom=0.12, top=0.93))
     ax.plot(g, L["A"], color="0.5", lw=1.2, ls="-.", label=r"$\sqrt{A}$ (Eq. (16), no noise)")
     ax.plot(g, L["B_integral"], color=COLORS["prediction"], lw=2.0,
             label=r"$\sqrt{B}$, full integral (Eq. (17))")
@@ -111,7 +111,7 @@ def plot_noise_envelopes(data, ax=None):
     ax.set_ylabel(r"$\log_{10}$ amplitude")
     ax.set_title(fr"$\zeta$={P['zeta']:g}, $\varepsilon$={P['eps']:g}, $\gamma_0$={P['gamma0']:g}, "
                  fr"$x_0$={P['x0']:g}, $\sigma$={P['sigma']:.1e}", fontsize=10)
-    ax.legend(fontsize=7.5, loc="lower right")
+    ax.legend(fontsize=8, loc="lower right")
     return fig, ax
 
 
@@ -173,7 +173,7 @@ def plot_noisy_ramp(data, ax=None):
     """
     P, n, phi = data["params"], data["n"], data["phi"]
     lBs = data["log10_sqrtB"]
-    fig, (a, b) = axes_for(ax, 2, 1, width=7.0, height=6.6, sharex=True,
+    fig, (a, b) = axes_for(ax, 2, 1, width=6.8, height=6.6, sharex=True,
                            margins=dict(left=0.11, right=0.97, bottom=0.08, top=0.95, hspace=0.15))
     a.plot(n, data["x_one"], ".", color=COLORS["sim"], ms=3, label="$x_n$ (one run)")
     a.plot(n, phi, "--", color=COLORS["invariant"], lw=0.8, label=r"$\varphi_\varepsilon(\gamma_n)$")
@@ -244,8 +244,8 @@ def plot_noise_ensemble_spread(data, ax=None):
     (fig, (ax, bx))
     """
     P, n = data["params"], data["n"]
-    fig, (ax, bx) = axes_for(ax, 1, 2, width=9.0, height=3.8,
-                             margins=dict(left=0.08, right=0.98, bottom=0.14, wspace=0.25),
+    fig, (ax, bx) = axes_for(ax, 1, 2, width=6.8, height=3.2,
+                             margins=dict(left=0.11, right=0.98, bottom=0.14, wspace=0.25),
                              gridspec_kw={"width_ratios": [2.2, 1]})
     lo, hi = data["band"]
     ax.fill_between(n, np.maximum(lo, 1e-30), hi, color=COLORS["noise"], alpha=0.25,
@@ -254,7 +254,7 @@ def plot_noise_ensemble_spread(data, ax=None):
     ax.semilogy(*data["sqrtB"], color=COLORS["prediction"], ls="--", label=r"$\sqrt{B}$ (Eq. (19))")
     ax.set_ylim(max(1e-12, np.nanmin(data["rms"][1:]) / 10), 10)
     ax.set_xlabel("n")
-    ax.set_ylabel("|w_n|")
+    ax.set_ylabel("$|w_n|$")
     ax.set_title(f"σ = {P['sigma']:.0e} on {'γ' if P['noise_on'] == 'gamma' else 'x'}")
     ax.legend(fontsize=8, loc="lower right")
     ax.grid(alpha=0.3)

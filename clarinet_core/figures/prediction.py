@@ -82,7 +82,7 @@ def plot_recipe_flowchart(data, ax=None):
     noise = p is not None and p.growing_branch == "rec-noise"
     e141 = p is not None and p.static_branch == "eq141"
     on = p is not None
-    fig, ax = axes_for(ax, width=7.0, height=8.2,
+    fig, ax = axes_for(ax, width=6.8, height=8.2,
                        margins=dict(left=0.01, right=0.99, bottom=0.01, top=0.96))
     ax.set_xlim(0, 1)
     ax.set_ylim(0, 1)
@@ -160,7 +160,7 @@ def plot_recipe_envelope(data, ax=None):
     """
     p = data["prediction"]
     lw = p.log10_w
-    fig, ax = axes_for(ax, width=7.0, height=3.8, margins=dict(left=0.1, bottom=0.14))
+    fig, ax = axes_for(ax, width=6.8, height=3.8, margins=dict(left=0.1, bottom=0.14))
     a, b = p.N_lin, p.M
     ax.plot(p.n[:a + 1], lw[:a + 1], "k.-", lw=0.8, label="explicit iterations " + _eq("eq:10"))
     ax.plot(p.n[a:b + 1], lw[a:b + 1], color=COLORS["prediction"], lw=2,

@@ -89,7 +89,7 @@ def plot_perturbation_term_curves(data, ax=None):
     n_terms = data["n_terms"]
     ncols = 2
     nrows = int(np.ceil(n_terms / ncols))
-    fig, axes = axes_for(ax, nrows, ncols, width=8.0, height=3.0 * nrows, sharex=True,
+    fig, axes = axes_for(ax, nrows, ncols, width=6.8, height=2.7 * nrows, sharex=True,
                          margins=dict(left=0.08, right=0.98, bottom=0.09, top=0.94, wspace=0.18,
                                       hspace=0.25))
     axes = np.atleast_1d(axes).ravel()
@@ -153,7 +153,7 @@ def plot_series_term_sizes(data, ax=None):
     -------
     (fig, ax)
     """
-    fig, ax = axes_for(ax, width=7.0, height=4.0, margins=dict(left=0.11, bottom=0.13))
+    fig, ax = axes_for(ax, width=6.8, height=4.0, margins=dict(left=0.11, bottom=0.13))
     for e in data["eps_values"]:
         t = data["terms"][e]
         line, = ax.semilogy(data["i"], t, marker="o", ms=2.5, lw=1, label=f"ε = {e:g}")

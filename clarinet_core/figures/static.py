@@ -96,8 +96,8 @@ def plot_reed_and_map(data, ax=None):
     -------
     (fig, (axF, axG))
     """
-    fig, (axF, axG) = axes_for(ax, 1, 2, width=9.0, height=4.2,
-                               margins=dict(left=0.08, right=0.98, wspace=0.28))
+    fig, (axF, axG) = axes_for(ax, 1, 2, width=6.8, height=3.5,
+                               margins=dict(left=0.11, right=0.98, wspace=0.32))
     p, xprev, gamma = data["p"], data["x_prev"], data["gamma"]
     for k, (z, c) in enumerate(zip(data["zetas"], _THREE * 10)):
         axF.plot(p, data["u"][k], color=c, lw=1.8, label=f"ζ = {z:g}")
@@ -125,7 +125,7 @@ def plot_reed_and_map(data, ax=None):
                  label="F mirrored + rotated 45°")
     axG.set(xlabel="xₙ₋₁", ylabel="xₙ = G(xₙ₋₁)", xlim=(xprev[0], xprev[-1]), ylim=(-0.9, 0.9),
             title="(b) iterated map G")
-    axG.legend(loc="upper left", fontsize=7)
+    axG.legend(loc="upper left", fontsize=8)
     return fig, (axF, axG)
 
 
@@ -186,7 +186,7 @@ def plot_static_transients(data, ax=None):
     -------
     (fig, ax)
     """
-    fig, ax = axes_for(ax, width=7.5, height=4.0, margins=dict(left=0.09, right=0.98))
+    fig, ax = axes_for(ax, width=6.8, height=3.8, margins=dict(left=0.115, right=0.98))
     n, x, w0s = data["n"], data["x"], data["w0s"]
     greys = _GREYS if len(w0s) == 3 else [str(v) for v in np.linspace(0.8, 0.1, len(w0s))]
     for k, (w, c) in enumerate(zip(w0s, greys)):
@@ -253,7 +253,7 @@ def draw_static_diagram(ax, data, label=True, point_color="k"):
         ga, att = data["points"]
         ax.plot(np.repeat(ga, att.shape[1]), att.ravel(), ls="none", marker=".", ms=2.0,
                 color=point_color,
-                label="iterated attractor (static_bifurcation)" if label else None)
+                label="iterated attractor (after the transient)" if label else None)
 
 
 def plot_static_bifurcation(data, ax=None):
@@ -263,7 +263,7 @@ def plot_static_bifurcation(data, ax=None):
     -------
     (fig, ax)
     """
-    fig, ax = axes_for(ax, width=7.0, height=4.0, margins=dict(left=0.09, right=0.98))
+    fig, ax = axes_for(ax, width=6.8, height=4.0, margins=dict(left=0.115, right=0.98))
     draw_static_diagram(ax, data)
     gst, gss = data["gamma_st"], data["gamma_ss"]
     ax.axvline(gst, color="tab:red", lw=0.8, ls="--")

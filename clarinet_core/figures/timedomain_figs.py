@@ -226,7 +226,7 @@ def bore_data(eps_values=BORE_EPS, effects=BORE_EFFECTS, zeta=ZETA, gamma0=GAMMA
 # --------------------------------------------------------------------------
 # plots
 # --------------------------------------------------------------------------
-def _ax(ax, width=7.0, height=4.0):
+def _ax(ax, width=6.8, height=4.0):
     if ax is None:
         return new_figure(width=width, height=height)
     return ax.figure, ax
@@ -242,20 +242,20 @@ def plot_convergence_envelopes(data, eps=0.01, ax=None):
     for i, m in enumerate(meshes):
         r = data["runs"][(eps, m)]
         l, o = td.MESHES[m]
-        lab = f"openwind {m}" + ("" if l is None else f" (l_ele={l:g}, order={o})")
+        lab = f"openwind {m}" + ("" if l is None else f" (elements {l:g} m, order {o})")
         ax.semilogy(r.env_gamma, r.env_w, color=cmap(i / max(len(meshes) - 1, 1)),
                     lw=1.2, label=lab)
     g, w = ref["env"]
     ax.semilogy(g, w, color=COLORS["sim"], lw=2.5, label="map (every phase)")
     pg, pw = ref["pred"]
     ax.semilogy(pg, pw, color=COLORS["prediction"], ls="--", lw=1.5,
-                label="prediction (predict_envelope)")
+                label="prediction (recipe of chapter 7)")
     ax.axvline(cc.GAMMA_ST, color=COLORS["static"], lw=0.8)
     ax.set_ylim(max(1e-12, 0.3 * float(np.min(w))), 3)
     ax.set_xlabel("γ")
-    ax.set_ylabel("max over a round trip of |x − φ_ε(γ)|")
+    ax.set_ylabel("max over a round trip of |x − $\\varphi_\\varepsilon$(γ)|")
     ax.set_title(f"Lossless, perfectly open, quasi-static reed, ε = {eps:g}")
-    ax.legend(fontsize=7, loc="lower left")
+    ax.legend(fontsize=8, loc="lower left")
     return fig, ax
 
 
@@ -269,17 +269,17 @@ def plot_onset_vs_mesh(data, ax=None):
         ax.semilogx(np.array(n)[order], np.array([r["onset"] for r in rows])[order],
                     "o-", color=color, label=f"openwind, ε = {eps:g}")
         for k in order:
-            ax.annotate(rows[k]["mesh"], (n[k], rows[k]["onset"]), fontsize=7,
+            ax.annotate(rows[k]["mesh"], (n[k], rows[k]["onset"]), fontsize=8,
                         xytext=(3, -9), textcoords="offset points", color=color)
         ref = data["maps"][eps]
         ax.axhline(ref["onset_signal"], color=color, ls="--", lw=1,
                    label=f"map, ε = {eps:g}")
         ax.axhline(ref["gamma_dt"], color=color, ls=":", lw=1,
-                   label=f"article's γ_dt, ε = {eps:g}")
+                   label=f"article's $\\gamma_{{dt}}$, ε = {eps:g}")
     ax.axhline(cc.GAMMA_ST, color=COLORS["static"], lw=0.8)
     ax.set_xlabel("degrees of freedom of the bore")
     ax.set_ylabel("onset γ (|p| > 0.2)")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     return fig, ax
 
 
@@ -292,7 +292,7 @@ def plot_reed(data, ax=None):
     ax.axhline(data["map"]["onset_signal"], color="k", ls="--", lw=1,
                label="map (quasi-static limit)")
     ax.axhline(cc.GAMMA_ST, color=COLORS["static"], lw=0.8)
-    ax.set_xlabel("reed resonance ω_r/2π (kHz)")
+    ax.set_xlabel("reed resonance $\\omega_r$/2π (kHz)")
     ax.set_ylabel("onset γ")
     ax.set_title(f"Lossless open bore, κ = {data['kappa']:g}, ε = {data['eps']:g}")
     ax.legend(fontsize=8)
@@ -308,11 +308,11 @@ def plot_bore_thresholds(data, ax=None):
         ax.semilogx(eps, data["onset"][e], "o-", color=_EFFECT_COLORS[e],
                     label=_EFFECT_LABELS[e])
     ax.semilogx(eps, data["onset_map"], "k--", lw=1, label="map (same criterion)")
-    ax.semilogx(eps, data["gamma_dt"], "k:", lw=1, label="article's γ_dt (no noise)")
+    ax.semilogx(eps, data["gamma_dt"], "k:", lw=1, label="article's $\\gamma_{dt}$ (no noise)")
     ax.axhline(cc.GAMMA_ST, color=COLORS["static"], lw=0.8)
     ax.set_xlabel("ε (per round trip)")
     ax.set_ylabel("onset γ (|p| > 0.2)")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     return fig, ax
 
 
@@ -331,9 +331,9 @@ def plot_bore_envelopes(data, eps=0.01, ax=None):
     ax.axvline(cc.GAMMA_ST, color=COLORS["static"], lw=0.8)
     ax.set_ylim(1e-7, 3)
     ax.set_xlabel("γ")
-    ax.set_ylabel("max over a round trip of |x − φ_ε(γ)|")
+    ax.set_ylabel("max over a round trip of |x − $\\varphi_\\varepsilon$(γ)|")
     ax.set_title(f"Clarinet-like bore, ε = {eps:g}")
-    ax.legend(fontsize=7, loc="lower left")
+    ax.legend(fontsize=8, loc="lower left")
     return fig, ax
 
 
@@ -352,7 +352,7 @@ def plot_attack(run, ref=None, ax=None, window=6.0):
         s2 = np.abs(t - t_on) < window * tau
         ax.plot(t[s2] * 1e3, p[s2], color="k", lw=1, ls="--", label="map")
     ax.set_xlabel("t (ms)")
-    ax.set_ylabel("p / P_closed")
+    ax.set_ylabel("p / $P_{closed}$")
     ax.legend(fontsize=8)
     return fig, ax
 
@@ -384,9 +384,9 @@ def fig_explorer(eps=0.01, zeta=ZETA, mesh="fine", losses=False,
     a1.axvline(ref["onset_signal"], color="k", lw=0.8)
     a1.set_ylim(max(1e-12, 0.3 * float(np.min(w))), 3)
     a1.set_xlabel("γ")
-    a1.set_ylabel("|x − φ_ε| per round trip")
+    a1.set_ylabel("|x − $\\varphi_\\varepsilon$| per round trip")
     a1.set_title(f"onset: openwind γ = {r.onset_gamma:.3f}, map γ = "
                  f"{ref['onset_signal']:.3f}", fontsize=9)
-    a1.legend(fontsize=7, loc="lower left")
+    a1.legend(fontsize=8, loc="lower left")
     plot_attack(r, ref, ax=a2)
     return fig
