@@ -107,6 +107,7 @@ def explorer(fig_func, sliders, fixed=None, dpi=None, extra=None, vary=None, cap
 
     fixed = dict(fixed or {})
     image = widgets.Image(format="png")
+    image.add_class("cc-live-image")
     status = widgets.HTML()
     status.add_class("cc-status")
     status.add_class("explorer-status")     # hidden in the static book (edition.css)
@@ -120,7 +121,9 @@ def explorer(fig_func, sliders, fixed=None, dpi=None, extra=None, vary=None, cap
         values = {k: s.value for k, s in sliders.items()}
         try:
             t0 = time.perf_counter()
-            image.value = figure.png(**fixed, **values)
+            png = figure.png(**fixed, **values)
+            image.value = png
+            image.width = str(live.css_width(png, figure.dpi))
             t = figure.timings
             status.value = (f"<small class='cc-mode'>live: updated in "
                             f"{1000 * (time.perf_counter() - t0):.0f} ms (data "

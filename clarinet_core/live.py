@@ -54,8 +54,13 @@ __all__ = ["ENV_VAR", "static_mode", "STATIC_GRIDS", "grid_spec", "slider_grid",
 ENV_VAR = "CLARINET_STATIC_EXPLORERS"
 #: worker processes computing the frames
 WORKERS = 2
-#: resolution of the precomputed pictures
-DPI = 70
+#: device pixels per CSS pixel of the precomputed pictures: drawn at 1.25 times
+#: the size they are shown at (sharper on hi-dpi screens, never enlarged;
+#: 1.25 rather than 2 keeps the pages within their 10 MB budget)
+FRAME_SCALE = 1.25
+#: resolution of the precomputed pictures (the book's 100 CSS px per inch,
+#: :data:`clarinet_core.figures._style.PX_PER_INCH`, times :data:`FRAME_SCALE`)
+DPI = 125
 #: palette size of the precomputed pictures
 COLORS = 32
 #: sample rate of the precomputed audio (Hz)
@@ -251,6 +256,17 @@ def frame_class(names, labels):
 # --------------------------------------------------------------------------
 # compact pictures and sounds
 # --------------------------------------------------------------------------
+def css_width(png, dpi):
+    """Width in CSS pixels at which a PNG drawn at ``dpi`` is shown: the book
+    draws 100 CSS px per figure inch (``_style.PX_PER_INCH``)."""
+    from .figures._style import PX_PER_INCH
+
+    if png[:8] != b"\x89PNG\r\n\x1a\n":
+        raise ValueError("png must be PNG bytes")
+    width_px = int.from_bytes(png[16:20], "big")          # IHDR width
+    return round(width_px * PX_PER_INCH / dpi)
+
+
 def compact_png(png, colors=COLORS):
     """A PNG re-encoded with a palette of ``colors`` colours (no dithering), optimised."""
     from PIL import Image
@@ -497,7 +513,7 @@ def static_explorer(fig_func, sliders, fixed=None, extra=None, vary=None, dpi=DP
 
     def frame_widget(c, f):
         png, below, err = f
-        img = widgets.Image(value=png, format="png")
+        img = widgets.Image(value=png, format="png", width=str(css_width(png, dpi)))
         img.add_class("cc-frame")
         img.add_class(frame_class(names, [grids[j][1][i] for j, i in enumerate(c)]))
         if err:
@@ -556,8 +572,9 @@ def static_explorer(fig_func, sliders, fixed=None, extra=None, vary=None, dpi=DP
 # --------------------------------------------------------------------------
 # the live mode: a kept figure, cached data, a fast PNG (issue 10 §2)
 # --------------------------------------------------------------------------
-#: resolution of the live explorers' pictures
-LIVE_DPI = 72
+#: resolution of the live explorers' pictures: 1 device pixel per CSS pixel
+#: (the book's 100 px per inch), shown at their own size
+LIVE_DPI = 100
 
 
 def fast_png(fig, dpi=None, compress_level=1):

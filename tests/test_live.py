@@ -405,3 +405,18 @@ def test_fast_png_has_the_figure_size_at_the_dpi():
     w, h = fig.get_size_inches()
     assert _pixels(live.fast_png(fig, dpi=50)).shape[:2] == (round(h * 50), round(w * 50))
     plt.close(fig)
+
+
+def test_css_width_is_100_px_per_inch():
+    # a 6.8-in figure drawn at DPI = 125 (1.25 device px per CSS px) is shown
+    # 680 CSS px wide (issue 13: pictures at their display size, not enlarged)
+    from clarinet_core.figures import new_figure
+    fig, _ = new_figure(width=6.8, height=2.0)
+    png = ex.figure_png(fig, dpi=live.DPI)
+    assert int.from_bytes(png[16:20], "big") == 850
+    assert live.css_width(png, live.DPI) == 680
+
+
+def test_css_width_rejects_non_png():
+    with pytest.raises(ValueError, match="png"):
+        live.css_width(b"GIF89a" + bytes(20), live.DPI)
