@@ -10,11 +10,11 @@ anything).  The integrator registers :func:`all_loss_claims` in the ledger.
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import numpy as np
 from scipy import optimize
 
+from . import experiments as X
 from . import losses as L
 from .article import branch_name
 from .claims._registry import DIFFERS, REPRODUCED, Claim, whole_claim
@@ -235,26 +235,9 @@ def claim_erf_B():
                  + " (a factor exp of that in B, half of it in √B)", dict(max_abs_log=out))
 
 
-@lru_cache(maxsize=4)
-def onset_table(zeta=0.5, eps=1e-3, gamma0=0.0, lams=(1.0, 0.98, 0.95, 0.9), digits=200):
-    """γ_st, predicted γ_dt (noiseless) and the onset simulated at ``digits``
-    digits (first n > 10 with |x_n - x_{n-1}| > 0.01, x_0 = 0) for each λ.
-
-    Returns
-    -------
-    list of dict(lam, gamma_st, gamma_dt, n_onset, gamma_onset); NaN / None
-    where there is none below γ = 1.
-    """
-    rows = []
-    for la in lams:
-        try:
-            gdt = L.dynamic_threshold(zeta, eps, gamma0, lam=la)
-        except ValueError:
-            gdt = math.nan
-        n, g = L.simulated_onset(zeta, eps, gamma0, lam=la, digits=digits)
-        rows.append(dict(lam=la, gamma_st=L.gamma_st(zeta, lam=la), gamma_dt=gdt,
-                         n_onset=n, gamma_onset=math.nan if g is None else g))
-    return rows
+#: γ_st, γ_dt and the 200-digit onset for each λ (ledger row L11): the named
+#: case :func:`clarinet_core.experiments.lossy_onset_table`, computed once
+onset_table = X.lossy_onset_table
 
 
 @whole_claim("L11", SECTION)
@@ -294,8 +277,7 @@ def claim_onset_finite_precision():
 @whole_claim("L13", SECTION)
 def claim_recipe():
     """The recipe of Fig. algo with losses against the simulated interrupted ramp (sim09 setting)."""
-    from .figures.losses_figs import interrupted_data
-    d = interrupted_data(0.5, 0.95, 0.005, 1e-4, 0.5, 0.9, 60, 0.0)
+    d = X.lossy_sim09()          # ζ = 0.5, λ = 0.95, ε = 0.005, γ_M = 0.9, 60 digits
     P, A = d["pred"], d["act"]
     n_obs = next((int(n) for n in range(P.N_lin, len(A["w"])) if A["w"][n] > 0.1), None)
     n_pred = next((int(n) for n in range(P.N_lin, len(P.log_w)) if P.log_w[n] > math.log(0.1)), None)

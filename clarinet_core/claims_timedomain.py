@@ -1,7 +1,8 @@
 """Ledger rows of the chapter "The map and a real simulator" (openwind).
 
 Each ``claim_T*`` recomputes one statement of the chapter with
-:mod:`clarinet_core.timedomain` (openwind runs, cached on disk) and returns a
+:mod:`clarinet_core.timedomain` (openwind runs, cached on disk; the studies are
+the named cases ``openwind_*`` of :mod:`clarinet_core.experiments`) and returns a
 :class:`clarinet_core.claims.Claim`.  These are statements of the book, not
 of the article (``article_value`` is empty), except where the article's
 Discussion is cited.  Nothing is typed in: every number comes from the runs.
@@ -12,8 +13,8 @@ from __future__ import annotations
 
 import math
 
+from . import experiments as X
 from .claims._registry import DIFFERS, NOT_CHECKABLE, REPRODUCED, Claim, whole_claim
-from .figures import timedomain_figs as F
 
 __all__ = ["TOL_GAMMA", "claim_T01", "claim_T02", "claim_T03", "claim_T04",
            "claim_T05", "claim_T06", "claim_T07", "CLAIM_FUNCTIONS", "all_claims"]
@@ -24,7 +25,7 @@ _SECTION = "Chapter 'The map and a real simulator'"
 
 
 def _convergence_claim(cid, eps):
-    d = F.convergence_data()
+    d = X.openwind_convergence()
     row = [r for r in d["rows"] if r["eps"] == eps and r["mesh"] == "converged"][0]
     ref = d["maps"][eps]
     diff = row["diff"]
@@ -58,7 +59,7 @@ def claim_T02():
 @whole_claim("T03", _SECTION)
 def claim_T03():
     """openwind's default mesh shortens the bifurcation delay (dispersion)."""
-    d = F.convergence_data()
+    d = X.openwind_convergence()
     row = [r for r in d["rows"] if r["eps"] == 0.01 and r["mesh"] == "default"][0]
     ok = row["diff"] < -TOL_GAMMA
     return Claim(
@@ -74,7 +75,7 @@ def claim_T03():
 
 
 def _effect_claim(cid, effect, what):
-    d = F.bore_data()
+    d = X.openwind_bore()
     j = list(d["eps"]).index(0.01)
     on = float(d["onset"][effect][j])
     base = float(d["onset_map"][j])

@@ -27,6 +27,19 @@ Named cases (:data:`CASES`)
 dyn_bif_digramArtRecNo, three precisions), ``zoom1``, ``sim_noise`` (Fig.
 sim-noise and its ensemble), ``transient_vs_eps`` (§4.2 / §6), ``n_lin_grid``
 (§4.1), ``precision_vs_noise`` (§5.3), ``series_terms`` (App. B).
+
+Beyond the article, the same way: the chapter on losses (``lossy_*``:
+:func:`lossy_gamma_st`, :func:`lossy_I_tilde`, :func:`lossy_dyn_bif`,
+:func:`lossy_interrupted_ramp` with ``lossy_sim06`` / ``lossy_sim09``,
+:func:`lossy_gamma_dt`, :func:`lossy_static_diagram`, :func:`lossy_onset_table`)
+and the chapter on openwind (``openwind_*``: :func:`openwind_map_reference`,
+:func:`openwind_convergence`, :func:`openwind_stiff_reed`,
+:func:`openwind_reed`, :func:`openwind_bore`; each openwind run is also
+cached on disk by :func:`clarinet_core.timedomain.run`).  Their figure and
+ledger modules (:mod:`clarinet_core.figures.losses_figs`,
+:mod:`clarinet_core.figures.timedomain_figs`,
+:mod:`clarinet_core.claims_losses`) read them from here under their former
+names.
 """
 from __future__ import annotations
 
@@ -35,11 +48,12 @@ import inspect
 import math
 from types import MappingProxyType
 
-import mpmath
 import numpy as np
 
+from . import losses as _losses
+from . import timedomain as _td
 from .envelope import W_MACRO, dynamic_threshold
-from .fixed_point import dG_fixed, fixed_point, gamma_st, static_bifurcation
+from .fixed_point import GAMMA_ST, dG_fixed, fixed_point, gamma_st, static_bifurcation
 from .invariant import invariant_curve_grid, perturbation_terms
 from .profiles import interruption_index
 from .recipe import (actual_envelope, observed_threshold, predict_envelope,
@@ -53,7 +67,11 @@ __all__ = ["CASES", "case", "cached", "clear_cache", "precision_sigma",
            "noise_ensemble", "ensemble_threshold_stats", "transient_vs_eps",
            "n_lin_grid", "precision_vs_noise", "series_terms",
            "perturbation_terms_grid", "accurate_reference_start", "first_term_below",
-           "W_MACRO"]
+           "lossy_gamma_st", "lossy_I_tilde", "lossy_dyn_bif", "lossy_interrupted_ramp",
+           "lossy_sim06", "lossy_sim09", "lossy_gamma_dt", "lossy_static_diagram",
+           "lossy_onset_table", "openwind_mesh", "openwind_map_reference",
+           "openwind_convergence", "openwind_stiff_reed", "openwind_reed",
+           "openwind_bore_params", "openwind_bore", "W_MACRO"]
 
 
 def _freeze(d):
@@ -88,6 +106,32 @@ CASES = _freeze({
                                        levels=(5, 12), n_runs=100, seed=7)),
     "series_terms": _freeze(dict(gamma=0.5, zeta=0.5, order=65,
                                  eps_values=(0.1, 0.05, 0.01, 0.001))),
+    # beyond the article (1): losses, the article's cases with a loss factor λ
+    "lossy_dyn_bif": _freeze(dict(zeta=0.5, lam=0.95, eps=1e-3, gamma0=0.0, x0=0.0,
+                                  digits=(12, 45, 200))),
+    "lossy_sim06": _freeze(dict(zeta=0.5, lam=0.95, eps=0.01, gamma0=1e-4, x0=0.5,
+                                gamma_M=0.6, digits=60)),
+    "lossy_sim09": _freeze(dict(zeta=0.5, lam=0.95, eps=0.005, gamma0=1e-4, x0=0.5,
+                                gamma_M=0.9, digits=60)),
+    "lossy_onset_table": _freeze(dict(zeta=0.5, eps=1e-3, gamma0=0.0,
+                                      lams=(1.0, 0.98, 0.95, 0.9), digits=200)),
+    "lossy_static_diagram": _freeze(dict(zeta=0.5, lam=0.9, gamma_max=2.5)),
+    # beyond the article (2): openwind.  The reed and bore studies use the
+    # "medium" mesh, whose onset is within 1e-3 of the converged mesh's at
+    # ε = 0.01 (convergence table) at a tenth of the cost; the reed study the
+    # "fine" one: openwind's time step follows the bore's mesh (CFL), and the
+    # medium mesh's (1.9e-5 s) does not resolve a 20 kHz reed (ω_r dt = 2.4),
+    # the fine mesh's (3.8e-6 s) does (ω_r dt = 0.48).
+    "openwind_convergence": _freeze(dict(
+        eps_values=(0.01, 0.005), meshes=("coarse", "default", "medium", "fine", "converged"),
+        zeta=0.5, gamma0=0.1, gamma_end=0.75)),
+    "openwind_stiff_reed": _freeze(dict(eps=0.01, freq=60e3, zeta=0.5, gamma0=0.1,
+                                        mesh="converged", gamma_end=0.75)),
+    "openwind_reed": _freeze(dict(freqs=(20e3, 8e3, 4e3, 2e3), qs=(0.5, 2.0, 6.0), eps=0.01,
+                                  zeta=0.5, gamma0=0.1, mesh="fine", gamma_end=0.75)),
+    "openwind_bore": _freeze(dict(eps_values=(0.02, 0.01, 0.005),
+                                  effects=("lossless", "losses", "radiation", "reed", "all"),
+                                  zeta=0.5, gamma0=0.1, mesh="medium", gamma_end=0.8)),
 })
 
 
@@ -283,11 +327,9 @@ def interrupted_ramp(zeta=0.5, eps=0.01, gamma0=1e-4, x0=0.5, gamma_M=0.6,
     for r in refs:
         ref = reference_curve(zeta, eps, gamma0, N, gamma_M=gamma_M, method=r, order=order,
                               digits=digits)
-        if digits:     # the subtraction at the simulation's precision
-            with mpmath.workdps(int(digits)):
-                w = actual_envelope(x, ref)
-        else:
-            w = actual_envelope(x, ref)
+        # exact difference of the two binary numbers, rounded once to float64
+        # (no global precision is read or changed)
+        w = actual_envelope(x, ref)
         out[f"w_{r}"] = np.asarray(w, float)
         out[f"ref_{r}"] = _floats(ref)
     if "accurate" in refs:
@@ -521,3 +563,366 @@ def first_term_below(gammas=(0.9, 0.7, 0.5, 0.34), zeta=0.5, eps=1e-3, log_level
         idx = np.nonzero(size < log_level)[0]
         first.append(int(idx[0]) if idx.size else None)
     return dict(gamma=tuple(g.tolist()), first=tuple(first), log_level=log_level)
+
+
+# ==========================================================================
+# beyond the article (1): frequency-independent losses (chapter "losses",
+# issue 11).  Defaults: the article's cases with a loss factor λ (the
+# chapter's choice, λ = 0.95 unless said), CASES["lossy_*"].
+# ==========================================================================
+@cached
+def lossy_gamma_st(zetas=(0.2, 0.35, 0.5, 0.8), n=120):
+    """γ_st(ζ, λ) (Eq. L3), its small-loss expansion and γ_ss, on λ grids.
+
+    Returns
+    -------
+    dict: ``zeta -> dict(lam, gamma_st, small_loss, gamma_ss, lam_min)``
+    """
+    out = {}
+    for z in zetas:
+        lmin = _losses.lam_min(z)
+        lam = np.linspace(lmin + (1 - lmin) * 1e-3, 1.0, n)
+        out[z] = dict(lam=lam,
+                      gamma_st=np.array([_losses.gamma_st(z, lam=v) for v in lam]),
+                      small_loss=np.array([_losses.gamma_st_small_loss(z, v) for v in lam]),
+                      gamma_ss=np.array([_losses.gamma_ss(z, lam=v) for v in lam]),
+                      lam_min=lmin)
+    return out
+
+
+@cached
+def lossy_I_tilde(zeta=0.5, lams=(1.0, 0.95, 0.9), eps=0.05, order=4, n=160):
+    """Ĩ(γ; ζ, λ) (Eq. L8), I(γ) along the lossy series (Eq. in) and the
+    quadratic approximation, for each λ (the lossy counterpart of Fig. wn05).
+
+    Returns
+    -------
+    dict: ``curves`` {λ: dict(gamma, I_tilde, I, quad, gamma_st)}, ``zeta``,
+    ``eps``, ``order``.
+    """
+    out = {}
+    for la in lams:
+        g = np.linspace(max(0.1, eps + 0.011), 1.0, n)
+        out[la] = dict(gamma=g, I_tilde=np.asarray(_losses.I_tilde(g, zeta, lam=la)),
+                       I=np.asarray(_losses.I_integral(g, zeta, eps, lam=la, order=order)),
+                       quad=np.asarray(_losses.I_tilde_quadratic(g, zeta, lam=la)),
+                       gamma_st=_losses.gamma_st(zeta, lam=la))
+    return dict(curves=out, zeta=zeta, eps=eps, order=order)
+
+
+def _lossy_onset_index(x, n_min=10, level=0.01):
+    """First n > n_min with |x_n - x_{n-1}| > level (the onset criterion of the
+    chapter, as :func:`clarinet_core.losses.simulated_onset`), or None."""
+    dx = np.abs(np.diff(x))
+    idx = np.nonzero(dx[n_min:] > level)[0]
+    return int(idx[0]) + n_min + 1 if idx.size else None
+
+
+@cached
+def lossy_dyn_bif(zeta=0.5, lam=0.95, eps=1e-3, gamma0=0.0, x0=0.0,
+                  digits=(12, 45, 200), sigma=0.0, n_static=120):
+    """Ramps at three precisions with losses, the static diagram and thresholds
+    (the lossy counterpart of Fig. dyn_bif_digramArtRecNo).
+
+    Returns
+    -------
+    dict with ``runs`` (per precision: gamma, x, onset n/γ, predicted γ_dt
+    with σ_eff = max(σ, a)), ``static`` (γ grid and attractor values),
+    ``gamma_st``, ``gamma_dt_ideal`` (NaN if none below 1).
+    """
+    n_iter = int(math.floor((1.0 - gamma0) / eps)) - 1
+    runs = []
+    for d in digits:
+        g, x = _losses.simulate_ramp(zeta, eps, gamma0, x0, n_iter, lam=lam, digits=d,
+                                     sigma=sigma, seed=1, noise_on="x")
+        xf = _floats(x)
+        n_on = _lossy_onset_index(xf)
+        try:
+            pred = _losses.dynamic_threshold(zeta, eps, gamma0, lam=lam, sigma=sigma, digits=d)
+        except ValueError:
+            pred = math.nan
+        runs.append(dict(digits=d, gamma=g, x=xf, n_onset=n_on,
+                         gamma_onset=g[n_on] if n_on is not None else math.nan,
+                         predicted=pred))
+    try:
+        ideal = _losses.dynamic_threshold(zeta, eps, gamma0, lam=lam)
+    except ValueError:
+        ideal = math.nan
+    gs = np.linspace(0.02, 1.0, n_static)
+    st = _losses.static_bifurcation(gs, zeta, lam=lam, n_transient=600, n_keep=4)
+    return dict(runs=runs, static=(gs, st), gamma_st=_losses.gamma_st(zeta, lam=lam),
+                gamma_dt_ideal=ideal, zeta=zeta, lam=lam, eps=eps, sigma=sigma)
+
+
+@cached
+def lossy_interrupted_ramp(zeta=0.5, lam=0.95, eps=0.01, gamma0=1e-4, x0=0.5, gamma_M=0.6,
+                           digits=60, sigma=0.0, n_after=80):
+    """Interrupted ramp with losses: simulation, actual envelope and the lossy
+    recipe's prediction (the lossy counterparts of Figs. sim06, sim09).
+
+    Returns
+    -------
+    dict: ``pred`` (:func:`clarinet_core.losses.predict_envelope`), ``act``
+    (:func:`clarinet_core.losses.actual_envelope`), the parameters and ``gamma_st``.
+    """
+    P = _losses.predict_envelope(zeta, eps, gamma0, x0, gamma_M, lam=lam, digits=digits,
+                                 sigma=sigma, n_after=n_after)
+    A = _losses.actual_envelope(zeta, eps, gamma0, x0, gamma_M, int(P.n[-1]), lam=lam,
+                                digits=digits)
+    return dict(pred=P, act=A, zeta=zeta, lam=lam, eps=eps, gamma_M=gamma_M,
+                digits=digits, gamma_st=_losses.gamma_st(zeta, lam=lam))
+
+
+def lossy_sim06(**overrides):
+    """Fig. sim06 with losses: :func:`lossy_interrupted_ramp` with ``CASES["lossy_sim06"]``."""
+    return lossy_interrupted_ramp(**{**CASES["lossy_sim06"], **overrides})
+
+
+def lossy_sim09(**overrides):
+    """Fig. sim09 with losses (ledger row L13): :func:`lossy_interrupted_ramp`
+    with ``CASES["lossy_sim09"]``."""
+    return lossy_interrupted_ramp(**{**CASES["lossy_sim09"], **overrides})
+
+
+@cached
+def lossy_gamma_dt(zeta=0.5, eps=1e-3, gamma0=0.0, lams=None, digits=(12, 45, 200),
+                   sigma=0.0, n_lam=9):
+    """γ_dt(λ): noiseless theory, theory at a = 10^-d (σ_eff = max(σ, a)) and
+    the simulated onsets (first n > 10 with |x_n - x_{n-1}| > 0.01, x_0 = 0)
+    at d digits.  NaN where there is none below γ = 1.
+
+    ``lams`` default: ``n_lam`` values from 1 down to 0.93.
+    """
+    if lams is None:
+        lams = tuple(np.round(np.linspace(1.0, 0.93, n_lam), 4))
+    lams = np.array(lams, float)
+    ideal = np.full(lams.size, np.nan)
+    theory = {d: np.full(lams.size, np.nan) for d in digits}
+    sim = {d: np.full(lams.size, np.nan) for d in digits}
+    gst = np.array([_losses.gamma_st(zeta, lam=v) for v in lams])
+    for i, la in enumerate(lams):
+        try:
+            ideal[i] = _losses.dynamic_threshold(zeta, eps, gamma0, lam=la, sigma=sigma)
+        except ValueError:
+            pass
+        for d in digits:
+            try:
+                theory[d][i] = _losses.dynamic_threshold(zeta, eps, gamma0, lam=la,
+                                                         sigma=sigma, digits=d)
+            except ValueError:
+                pass
+            n, g = _losses.simulated_onset(zeta, eps, gamma0, lam=la, digits=d)
+            if n is not None:
+                sim[d][i] = g
+    return dict(lam=lams, gamma_st=gst, ideal=ideal, theory=theory, sim=sim,
+                zeta=zeta, eps=eps, gamma0=gamma0, sigma=sigma)
+
+
+@cached
+def lossy_static_diagram(zeta=0.5, lam=0.9, gamma_max=2.5, n=250):
+    """Attractor of the lossy map on a rising γ sweep (continuation), with
+    γ_st, γ_b (beating), γ_ext (extinction) and the fixed point."""
+    g = np.linspace(0.01, gamma_max, n)
+    att = _losses.static_bifurcation(g, zeta, lam=lam, n_transient=800, n_keep=4)
+    gb = _losses.gamma_beating(zeta, lam=lam)
+    try:
+        ge = _losses.gamma_extinction(zeta, lam=lam)
+    except ValueError:
+        ge = math.nan
+    fixed = np.asarray(_losses.fixed_point(np.minimum(g, 1.0), zeta, lam=lam))
+    return dict(gamma=g, attractor=att, zeta=zeta, lam=lam,
+                fixed=np.where(g <= 1, fixed, 0.0),
+                gamma_st=_losses.gamma_st(zeta, lam=lam), gamma_beating=gb, gamma_ext=ge)
+
+
+@cached
+def lossy_onset_table(zeta=0.5, eps=1e-3, gamma0=0.0, lams=(1.0, 0.98, 0.95, 0.9),
+                      digits=200):
+    """γ_st, predicted γ_dt (noiseless) and the onset simulated at ``digits``
+    digits (first n > 10 with |x_n - x_{n-1}| > 0.01, x_0 = 0) for each λ
+    (ledger row L11).
+
+    Returns
+    -------
+    tuple of dict(lam, gamma_st, gamma_dt, n_onset, gamma_onset); NaN / None
+    where there is none below γ = 1.
+    """
+    rows = []
+    for la in lams:
+        try:
+            gdt = _losses.dynamic_threshold(zeta, eps, gamma0, lam=la)
+        except ValueError:
+            gdt = math.nan
+        n, g = _losses.simulated_onset(zeta, eps, gamma0, lam=la, digits=digits)
+        rows.append(dict(lam=la, gamma_st=_losses.gamma_st(zeta, lam=la), gamma_dt=gdt,
+                         n_onset=n, gamma_onset=math.nan if g is None else g))
+    return tuple(rows)
+
+
+# ==========================================================================
+# beyond the article (2): the map against openwind (chapter "The map and a
+# real simulator").  Every openwind run is also cached on disk by
+# :func:`clarinet_core.timedomain.run`; these cases assemble the runs.
+# ==========================================================================
+def openwind_mesh(name):
+    """``dict(l_ele=..., order=...)`` of a mesh of :data:`clarinet_core.timedomain.MESHES`."""
+    return dict(zip(("l_ele", "order"), _td.MESHES[name]))
+
+
+@cached
+def openwind_map_reference(zeta, eps, gamma0, gamma_end, length=0.5, temperature=25.0):
+    """The map's side of every comparison with openwind, measured like openwind.
+
+    Returns
+    -------
+    dict with
+        ``signal``: (t, γ, x, p) of :func:`clarinet_core.timedomain.map_signal`;
+        ``env``: its round-trip envelope of ``|x - φ_ε|``;
+        ``onset_signal``: onset γ of that signal (criterion of
+        :func:`clarinet_core.timedomain.onset`);
+        ``onset_map``: the same criterion on the article's map from x_0 = 0
+        (:func:`clarinet_core.simulate`, one sample per round trip);
+        ``gamma_dt``: the article's dynamic threshold (no noise);
+        ``pred``: (γ_n, |w̃_n|) of :func:`clarinet_core.predict_envelope` up to
+        the end of the ramp, and ``onset_pred``: where it reaches W_MACRO.
+    """
+    tau = _td.round_trip_time(length, temperature)
+    duration = (gamma_end - gamma0) / eps * tau
+    t, g, x, p = _td.map_signal(zeta, eps, gamma0, duration, tau)
+    env = _td.round_trip_envelope(t, _td.deviation(x, g, zeta, eps), tau, g)
+    onset_signal = _td.onset(t, p, g, tau)[1]
+    n = int(round((gamma_end - gamma0) / eps))
+    gm, xm = simulate(zeta, eps, gamma0, 0.0, n)
+    pm = np.concatenate([[0.0], np.diff(xm)])
+    onset_map = _td.onset(np.arange(n + 1) * tau, pm, gm, tau)[1]
+    gamma_M = min(gamma_end, 1.0 - eps)
+    pred = predict_envelope(zeta, eps, gamma0, 0.0, gamma_M)
+    keep = pred.n <= pred.M
+    pg, pw = pred.gamma[keep], np.exp(pred.log_w[keep])
+    k = np.nonzero((pw > W_MACRO) & (pg > GAMMA_ST))[0]
+    if k.size and k[0] > 0:
+        i = k[0]
+        lw = np.log(pw[i - 1:i + 1])
+        f = (math.log(W_MACRO) - lw[0]) / (lw[1] - lw[0])
+        onset_pred = float(pg[i - 1] + f * (pg[i] - pg[i - 1]))
+    else:
+        onset_pred = math.nan
+    return {"signal": (t, g, x, p), "env": env, "onset_signal": onset_signal,
+            "onset_map": onset_map, "gamma_dt": dynamic_threshold(zeta, eps, gamma0),
+            "pred": (pg, pw), "onset_pred": onset_pred, "tau": tau}
+
+
+@cached
+def openwind_convergence(eps_values=(0.01, 0.005),
+                         meshes=("coarse", "default", "medium", "fine", "converged"),
+                         zeta=0.5, gamma0=0.1, gamma_end=0.75):
+    """Lossless, perfectly open bore, quasi-static reed; mesh refined step by step
+    (ledger rows T01–T03).
+
+    Returns
+    -------
+    dict: ``runs[(eps, mesh)]`` (:class:`~clarinet_core.timedomain.Run`),
+    ``maps[eps]`` (:func:`openwind_map_reference`), ``rows``: one dict per run
+    with ε, mesh, l_ele, order, degrees of freedom, dt, onset γ, onset minus
+    the map signal's, seconds.
+    """
+    runs, maps, rows = {}, {}, []
+    for eps in eps_values:
+        maps[eps] = ref = openwind_map_reference(zeta, eps, gamma0, gamma_end)
+        for m in meshes:
+            r = _td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end,
+                        **openwind_mesh(m))
+            runs[(eps, m)] = r
+            rows.append({"eps": eps, "mesh": m, "l_ele": r.params.l_ele,
+                         "order": r.params.order, "n_dof": r.n_dof, "dt": r.dt,
+                         "onset": r.onset_gamma,
+                         "diff": r.onset_gamma - ref["onset_signal"],
+                         "seconds": r.seconds})
+    return {"runs": runs, "maps": maps, "rows": rows, "eps": eps_values,
+            "meshes": meshes}
+
+
+@cached
+def openwind_stiff_reed(eps=0.01, freq=60e3, zeta=0.5, gamma0=0.1, mesh="converged",
+                        gamma_end=0.75):
+    """The converged lossless case with a stiffer reed (``freq`` Hz instead of
+    20 kHz): how much of the residual difference to the map is the reed's.
+
+    Returns
+    -------
+    dict with ``run``, ``diff`` (onset minus the map signal's onset) and ``freq``.
+    """
+    r = _td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end,
+                pulsation=2 * math.pi * freq, **openwind_mesh(mesh))
+    ref = openwind_map_reference(zeta, eps, gamma0, gamma_end)
+    return {"run": r, "diff": r.onset_gamma - ref["onset_signal"], "freq": freq}
+
+
+@cached
+def openwind_reed(freqs=(20e3, 8e3, 4e3, 2e3), qs=(0.5, 2.0, 6.0), eps=0.01, zeta=0.5,
+                  gamma0=0.1, kappa=_td.QUASI_STATIC_REED["kappa"], mesh="fine",
+                  gamma_end=0.75):
+    """Onset γ against the reed's resonance frequency and Q (lossless bore).
+
+    Returns
+    -------
+    dict with ``freqs``, ``qs``, ``onset`` (array len(qs) × len(freqs)), ``eps``,
+    ``kappa``, ``mesh``, ``runs`` and ``map`` (:func:`openwind_map_reference`).
+    """
+    on = np.full((len(qs), len(freqs)), np.nan)
+    runs = {}
+    for i, q in enumerate(qs):
+        for j, f in enumerate(freqs):
+            r = _td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end,
+                        kappa=kappa, pulsation=2 * math.pi * f, qfactor=q,
+                        **openwind_mesh(mesh))
+            on[i, j] = r.onset_gamma
+            runs[(q, f)] = r
+    return {"freqs": freqs, "qs": qs, "onset": on, "eps": eps, "kappa": kappa,
+            "mesh": mesh, "runs": runs,
+            "map": openwind_map_reference(zeta, eps, gamma0, gamma_end)}
+
+
+def openwind_bore_params(effect, eps, zeta=0.5, gamma0=0.1, mesh="medium", gamma_end=0.8):
+    """:class:`~clarinet_core.timedomain.RunParams` of one effect of the
+    clarinet-like bore (``effect`` in ``CASES["openwind_bore"]["effects"]``)."""
+    kw = {"lossless": {}, "losses": {"losses": "diffrepr"},
+          "radiation": {"radiation": "unflanged"}, "reed": dict(_td.CLARINET_REED),
+          "all": {"losses": "diffrepr", "radiation": "unflanged", **_td.CLARINET_REED}}
+    if effect not in kw:
+        raise ValueError(f"effect = {effect!r} must be one of {tuple(kw)}")
+    return _td.RunParams(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end,
+                         **openwind_mesh(mesh), **kw[effect])
+
+
+@cached
+def openwind_bore(eps_values=(0.02, 0.01, 0.005),
+                  effects=("lossless", "losses", "radiation", "reed", "all"),
+                  zeta=0.5, gamma0=0.1, mesh="medium", gamma_end=0.8):
+    """Clarinet-like bore (0.5 m cylinder, radius 7 mm), one effect at a time
+    (ledger rows T04–T07).
+
+    Returns
+    -------
+    dict with ``runs[(effect, eps)]``, ``onset[effect]`` (array over ε),
+    ``gamma_dt`` (the article's lossless prediction, array over ε),
+    ``onset_map`` (the map signal's onset, array over ε), ``lam``
+    (:func:`clarinet_core.timedomain.effective_lambda` for losses, radiation
+    and both), ``gamma_st_lossy`` (static threshold with that λ).
+    """
+    runs = {}
+    onset = {e: np.full(len(eps_values), np.nan) for e in effects}
+    for j, eps in enumerate(eps_values):
+        for e in effects:
+            r = _td.run(openwind_bore_params(e, eps, zeta, gamma0, mesh, gamma_end))
+            runs[(e, eps)] = r
+            onset[e][j] = r.onset_gamma
+    refs = [openwind_map_reference(zeta, eps, gamma0, gamma_end) for eps in eps_values]
+    lam = {"losses": _td.effective_lambda(losses="diffrepr", radiation="perfectly_open"),
+           "radiation": _td.effective_lambda(losses=False, radiation="unflanged"),
+           "all": _td.effective_lambda(losses="diffrepr", radiation="unflanged")}
+    g_st = {k: _td.lossy_static_threshold(zeta, v["lambda"]) for k, v in lam.items()}
+    return {"eps": eps_values, "effects": effects, "runs": runs, "onset": onset,
+            "gamma_dt": np.array([r["gamma_dt"] for r in refs]),
+            "onset_map": np.array([r["onset_signal"] for r in refs]),
+            "refs": refs, "lam": lam, "gamma_st_lossy": g_st}

@@ -1,7 +1,8 @@
 """Figures of the chapter on frequency-independent losses (issue 11).
 
 Each figure is a *data* function (all numbers, computed by
-:mod:`clarinet_core.losses`, cached) and a ``plot_*(data, ax=None)`` that
+:mod:`clarinet_core.losses`; the data functions are the named cases
+``lossy_*`` of :mod:`clarinet_core.experiments`, computed once) and a ``plot_*(data, ax=None)`` that
 draws it and returns ``(fig, ax)``; ``fig_*(**params)`` chains the two and
 returns the Figure, for the static cell and for the explorers
 (:func:`clarinet_core.explorer.explorer`).
@@ -9,10 +10,10 @@ returns the Figure, for the static cell and for the explorers
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import numpy as np
 
+from .. import experiments as X
 from .. import losses as L
 from ..conventions import W_MACRO
 from ._style import COLORS, new_figure
@@ -36,24 +37,7 @@ def _ax(ax, **kw):
 # --------------------------------------------------------------------------
 # γ_st against λ
 # --------------------------------------------------------------------------
-@lru_cache(maxsize=32)
-def gamma_st_data(zetas=(0.2, 0.35, 0.5, 0.8), n=120):
-    """γ_st(ζ, λ) (Eq. L3), its small-loss expansion and γ_ss, on λ grids.
-
-    Returns
-    -------
-    dict: ``zeta -> dict(lam, gamma_st, small_loss, gamma_ss, lam_min)``
-    """
-    out = {}
-    for z in zetas:
-        lmin = L.lam_min(z)
-        lam = np.linspace(lmin + (1 - lmin) * 1e-3, 1.0, n)
-        out[z] = dict(lam=lam,
-                      gamma_st=np.array([L.gamma_st(z, lam=v) for v in lam]),
-                      small_loss=np.array([L.gamma_st_small_loss(z, v) for v in lam]),
-                      gamma_ss=np.array([L.gamma_ss(z, lam=v) for v in lam]),
-                      lam_min=lmin)
-    return out
+gamma_st_data = X.lossy_gamma_st
 
 
 def plot_gamma_st(data, ax=None, lam=None, zeta=None):
@@ -87,18 +71,7 @@ def fig_gamma_st(zetas=(0.2, 0.35, 0.5, 0.8), lam=None, zeta=None, eps=None, sig
 # --------------------------------------------------------------------------
 # Ĩ (lossy counterpart of Fig. wn05)
 # --------------------------------------------------------------------------
-@lru_cache(maxsize=32)
-def I_tilde_data(zeta=0.5, lams=(1.0, 0.95, 0.9), eps=0.05, order=4, n=160):
-    """Ĩ(γ; ζ, λ) (Eq. L8), I(γ) along the lossy series (Eq. in) and the
-    quadratic approximation, for each λ."""
-    out = {}
-    for la in lams:
-        g = np.linspace(max(0.1, eps + 0.011), 1.0, n)
-        out[la] = dict(gamma=g, I_tilde=np.asarray(L.I_tilde(g, zeta, lam=la)),
-                       I=np.asarray(L.I_integral(g, zeta, eps, lam=la, order=order)),
-                       quad=np.asarray(L.I_tilde_quadratic(g, zeta, lam=la)),
-                       gamma_st=L.gamma_st(zeta, lam=la))
-    return dict(curves=out, zeta=zeta, eps=eps, order=order)
+I_tilde_data = X.lossy_I_tilde
 
 
 def plot_I_tilde(data, ax=None, gamma0=None):
@@ -131,41 +104,7 @@ def fig_I_tilde(zeta=0.5, lam=0.95, eps=0.05, sigma=None, gamma0=None):
 # --------------------------------------------------------------------------
 # dynamic bifurcation diagram at three precisions (lossy dyn_bif)
 # --------------------------------------------------------------------------
-@lru_cache(maxsize=16)
-def dyn_bif_data(zeta=0.5, lam=0.95, eps=1e-3, gamma0=0.0, x0=0.0,
-                 digits=(12, 45, 200), sigma=0.0, n_static=120):
-    """Ramps at three precisions with losses, the static diagram and thresholds.
-
-    Returns
-    -------
-    dict with ``runs`` (per precision: gamma, x, onset n/γ, predicted γ_dt
-    with σ_eff = max(σ, a)), ``static`` (γ grid and attractor values),
-    ``gamma_st``, ``gamma_dt_ideal`` (NaN if none below 1).
-    """
-    n_iter = int(math.floor((1.0 - gamma0) / eps)) - 1
-    runs = []
-    for d in digits:
-        g, x = L.simulate_ramp(zeta, eps, gamma0, x0, n_iter, lam=lam, digits=d,
-                               sigma=sigma, seed=1, noise_on="x")
-        xf = np.array([float(v) for v in x])
-        dx = np.abs(np.diff(xf))
-        idx = np.nonzero(dx[10:] > 0.01)[0]
-        n_on = int(idx[0]) + 11 if idx.size else None
-        try:
-            pred = L.dynamic_threshold(zeta, eps, gamma0, lam=lam, sigma=sigma, digits=d)
-        except ValueError:
-            pred = math.nan
-        runs.append(dict(digits=d, gamma=g, x=xf, n_onset=n_on,
-                         gamma_onset=g[n_on] if n_on is not None else math.nan,
-                         predicted=pred))
-    try:
-        ideal = L.dynamic_threshold(zeta, eps, gamma0, lam=lam)
-    except ValueError:
-        ideal = math.nan
-    gs = np.linspace(0.02, 1.0, n_static)
-    st = L.static_bifurcation(gs, zeta, lam=lam, n_transient=600, n_keep=4)
-    return dict(runs=runs, static=(gs, st), gamma_st=L.gamma_st(zeta, lam=lam),
-                gamma_dt_ideal=ideal, zeta=zeta, lam=lam, eps=eps, sigma=sigma)
+dyn_bif_data = X.lossy_dyn_bif
 
 
 def plot_dyn_bif(data, ax=None):
@@ -205,16 +144,7 @@ def fig_dyn_bif(zeta=0.5, lam=0.95, eps=1e-3, sigma=0.0, gamma0=0.0, x0=0.0):
 # --------------------------------------------------------------------------
 # interrupted ramps (lossy sim06 / sim09)
 # --------------------------------------------------------------------------
-@lru_cache(maxsize=16)
-def interrupted_data(zeta=0.5, lam=0.95, eps=0.01, gamma0=1e-4, x0=0.5, gamma_M=0.6,
-                     digits=60, sigma=0.0, n_after=80):
-    """Simulation, actual envelope and the lossy recipe's prediction."""
-    P = L.predict_envelope(zeta, eps, gamma0, x0, gamma_M, lam=lam, digits=digits,
-                           sigma=sigma, n_after=n_after)
-    A = L.actual_envelope(zeta, eps, gamma0, x0, gamma_M, int(P.n[-1]), lam=lam,
-                          digits=digits)
-    return dict(pred=P, act=A, zeta=zeta, lam=lam, eps=eps, gamma_M=gamma_M,
-                digits=digits, gamma_st=L.gamma_st(zeta, lam=lam))
+interrupted_data = X.lossy_interrupted_ramp
 
 
 def plot_interrupted(data, ax=None):
@@ -267,35 +197,7 @@ def fig_sim09_lossy(zeta=0.5, lam=0.95, eps=0.005, sigma=0.0, gamma0=1e-4, x0=0.
 # --------------------------------------------------------------------------
 # γ_dt against λ: theory and simulated onsets
 # --------------------------------------------------------------------------
-@lru_cache(maxsize=16)
-def gamma_dt_data(zeta=0.5, eps=1e-3, gamma0=0.0, lams=None, digits=(12, 45, 200),
-                  sigma=0.0, n_lam=9):
-    """γ_dt(λ): noiseless theory, theory at a = 10^-d (σ_eff = max(σ, a)) and
-    the simulated onsets (first n > 10 with |x_n - x_{n-1}| > 0.01, x_0 = 0)
-    at d digits.  NaN where there is none below γ = 1."""
-    if lams is None:
-        lams = tuple(np.round(np.linspace(1.0, 0.93, n_lam), 4))
-    lams = np.array(lams, float)
-    ideal = np.full(lams.size, np.nan)
-    theory = {d: np.full(lams.size, np.nan) for d in digits}
-    sim = {d: np.full(lams.size, np.nan) for d in digits}
-    gst = np.array([L.gamma_st(zeta, lam=v) for v in lams])
-    for i, la in enumerate(lams):
-        try:
-            ideal[i] = L.dynamic_threshold(zeta, eps, gamma0, lam=la, sigma=sigma)
-        except ValueError:
-            pass
-        for d in digits:
-            try:
-                theory[d][i] = L.dynamic_threshold(zeta, eps, gamma0, lam=la, sigma=sigma,
-                                                   digits=d)
-            except ValueError:
-                pass
-            n, g = L.simulated_onset(zeta, eps, gamma0, lam=la, digits=d)
-            if n is not None:
-                sim[d][i] = g
-    return dict(lam=lams, gamma_st=gst, ideal=ideal, theory=theory, sim=sim,
-                zeta=zeta, eps=eps, gamma0=gamma0, sigma=sigma)
+gamma_dt_data = X.lossy_gamma_dt
 
 
 def plot_gamma_dt(data, ax=None):
@@ -351,20 +253,7 @@ def lossy_attack_audio(zeta=0.5, lam=0.95, eps=0.002, gamma0=0.0, x0=0.0, gamma_
 # --------------------------------------------------------------------------
 # static bifurcation diagram with beating and extinction
 # --------------------------------------------------------------------------
-@lru_cache(maxsize=16)
-def static_diagram_data(zeta=0.5, lam=0.9, gamma_max=2.5, n=250):
-    """Attractor of the lossy map on a rising γ sweep (continuation), with
-    γ_st, γ_b (beating), γ_ext (extinction) and the fixed point."""
-    g = np.linspace(0.01, gamma_max, n)
-    att = L.static_bifurcation(g, zeta, lam=lam, n_transient=800, n_keep=4)
-    gb = L.gamma_beating(zeta, lam=lam)
-    try:
-        ge = L.gamma_extinction(zeta, lam=lam)
-    except ValueError:
-        ge = math.nan
-    return dict(gamma=g, attractor=att, zeta=zeta, lam=lam,
-                fixed=np.where(g <= 1, np.asarray(L.fixed_point(np.minimum(g, 1.0), zeta, lam=lam)), 0.0),
-                gamma_st=L.gamma_st(zeta, lam=lam), gamma_beating=gb, gamma_ext=ge)
+static_diagram_data = X.lossy_static_diagram
 
 
 def plot_static_diagram(data, ax=None):

@@ -1,7 +1,8 @@
 """Figures of the chapter "The map and a real simulator" (openwind).
 
-Data functions (cached with :func:`functools.lru_cache`, and every openwind
-run cached on disk by :func:`clarinet_core.timedomain.run`):
+Data functions (the named cases ``openwind_*`` of
+:mod:`clarinet_core.experiments`, computed once; every openwind run is also
+cached on disk by :func:`clarinet_core.timedomain.run`):
 
 * :func:`convergence_data` — lossless, quasi-static case, mesh refined step
   by step, against the map and the article's prediction;
@@ -15,11 +16,11 @@ Plot functions ``plot_*(data, ..., ax=None)`` return ``(fig, ax)``;
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import numpy as np
 
 import clarinet_core as cc
+from clarinet_core import experiments as X
 from clarinet_core import timedomain as td
 from ._style import COLORS, new_figure
 
@@ -31,27 +32,30 @@ __all__ = ["ZETA", "GAMMA0", "CONVERGENCE_EPS", "CONVERGENCE_MESHES",
            "plot_bore_thresholds", "plot_bore_envelopes", "plot_attack",
            "fig_explorer"]
 
-ZETA = 0.5
-GAMMA0 = 0.1
+# the parameters of the studies: the named cases of clarinet_core.experiments
+_CONV, _REED, _BORE = (X.CASES[k] for k in ("openwind_convergence", "openwind_reed",
+                                            "openwind_bore"))
+ZETA = _CONV["zeta"]
+GAMMA0 = _CONV["gamma0"]
 #: ramp rates of the convergence study
-CONVERGENCE_EPS = (0.01, 0.005)
+CONVERGENCE_EPS = _CONV["eps_values"]
 #: meshes of the convergence study, from coarse to fine (names of td.MESHES)
-CONVERGENCE_MESHES = ("coarse", "default", "medium", "fine", "converged")
-CONVERGENCE_GAMMA_END = 0.75
-#: mesh of the reed and bore studies: its onset is within 1e-3 of the
+CONVERGENCE_MESHES = _CONV["meshes"]
+CONVERGENCE_GAMMA_END = _CONV["gamma_end"]
+#: mesh of the bore study: its onset is within 1e-3 of the
 #: converged mesh at ε = 0.01 (convergence table), at a tenth of the cost
-WORK_MESH = "medium"
+WORK_MESH = _BORE["mesh"]
 #: mesh of the reed study: openwind's time step follows the bore's mesh (CFL),
 #: and the medium mesh's (1.9e-5 s) does not resolve a 20 kHz reed
 #: (ω_r dt = 2.4); the fine mesh's (3.8e-6 s) does (ω_r dt = 0.48)
-REED_MESH = "fine"
+REED_MESH = _REED["mesh"]
 #: reed resonance frequencies (Hz) and quality factors of the reed study
-REED_FREQS = (20e3, 8e3, 4e3, 2e3)
-REED_QS = (0.5, 2.0, 6.0)
+REED_FREQS = _REED["freqs"]
+REED_QS = _REED["qs"]
 #: ramp rates and effects of the clarinet-like bore
-BORE_EPS = (0.02, 0.01, 0.005)
-BORE_EFFECTS = ("lossless", "losses", "radiation", "reed", "all")
-BORE_GAMMA_END = 0.8
+BORE_EPS = _BORE["eps_values"]
+BORE_EFFECTS = _BORE["effects"]
+BORE_GAMMA_END = _BORE["gamma_end"]
 _EFFECT_LABELS = {"lossless": "lossless, open, quasi-static reed",
                   "losses": "+ visco-thermal losses (diffrepr)",
                   "radiation": "+ unflanged radiating end",
@@ -61,166 +65,23 @@ _EFFECT_COLORS = {"lossless": "k", "losses": "tab:blue", "radiation": "tab:orang
                   "reed": "tab:green", "all": "tab:purple"}
 
 
-def _mesh(name):
-    return dict(zip(("l_ele", "order"), td.MESHES[name]))
-
+_mesh = X.openwind_mesh
 
 # --------------------------------------------------------------------------
-# the map and the article's prediction, measured like openwind
+# data: the named cases of clarinet_core.experiments (computed once)
 # --------------------------------------------------------------------------
-@lru_cache(maxsize=32)
-def map_reference(zeta, eps, gamma0, gamma_end, length=0.5, temperature=25.0):
-    """The map's side of every comparison, measured like openwind.
-
-    Returns
-    -------
-    dict with
-        ``signal``: (t, γ, x, p) of :func:`clarinet_core.timedomain.map_signal`;
-        ``env``: its round-trip envelope of ``|x - φ_ε|``;
-        ``onset_signal``: onset γ of that signal (criterion of
-        :func:`clarinet_core.timedomain.onset`);
-        ``onset_map``: the same criterion on the article's map from x_0 = 0
-        (:func:`clarinet_core.simulate`, one sample per round trip);
-        ``gamma_dt``: the article's dynamic threshold (no noise);
-        ``pred``: (γ_n, |w̃_n|) of :func:`clarinet_core.predict_envelope` up to
-        the end of the ramp, and ``onset_pred``: where it reaches W_MACRO.
-    """
-    tau = td.round_trip_time(length, temperature)
-    duration = (gamma_end - gamma0) / eps * tau
-    t, g, x, p = td.map_signal(zeta, eps, gamma0, duration, tau)
-    env = td.round_trip_envelope(t, td.deviation(x, g, zeta, eps), tau, g)
-    onset_signal = td.onset(t, p, g, tau)[1]
-    n = int(round((gamma_end - gamma0) / eps))
-    gm, xm = cc.simulate(zeta, eps, gamma0, 0.0, n)
-    pm = np.concatenate([[0.0], np.diff(xm)])
-    onset_map = td.onset(np.arange(n + 1) * tau, pm, gm, tau)[1]
-    gamma_M = min(gamma_end, 1.0 - eps)
-    pred = cc.predict_envelope(zeta, eps, gamma0, 0.0, gamma_M)
-    keep = pred.n <= pred.M
-    pg, pw = pred.gamma[keep], np.exp(pred.log_w[keep])
-    k = np.nonzero((pw > cc.envelope.W_MACRO) & (pg > cc.GAMMA_ST))[0]
-    if k.size and k[0] > 0:
-        i = k[0]
-        lw = np.log(pw[i - 1:i + 1])
-        f = (math.log(cc.envelope.W_MACRO) - lw[0]) / (lw[1] - lw[0])
-        onset_pred = float(pg[i - 1] + f * (pg[i] - pg[i - 1]))
-    else:
-        onset_pred = math.nan
-    return {"signal": (t, g, x, p), "env": env, "onset_signal": onset_signal,
-            "onset_map": onset_map, "gamma_dt": cc.dynamic_threshold(zeta, eps, gamma0),
-            "pred": (pg, pw), "onset_pred": onset_pred, "tau": tau}
-
-
-# --------------------------------------------------------------------------
-# data: convergence, reed, bore
-# --------------------------------------------------------------------------
-@lru_cache(maxsize=4)
-def convergence_data(eps_values=CONVERGENCE_EPS, meshes=CONVERGENCE_MESHES,
-                     zeta=ZETA, gamma0=GAMMA0, gamma_end=CONVERGENCE_GAMMA_END):
-    """Lossless, perfectly open, quasi-static reed; mesh refined step by step.
-
-    Returns
-    -------
-    dict: ``runs[(eps, mesh)]`` (:class:`~clarinet_core.timedomain.Run`),
-    ``maps[eps]`` (:func:`map_reference`), ``rows``: one dict per run with
-    ε, mesh, l_ele, order, degrees of freedom, dt, onset γ, onset minus the
-    map signal's, seconds.
-    """
-    runs, maps, rows = {}, {}, []
-    for eps in eps_values:
-        maps[eps] = ref = map_reference(zeta, eps, gamma0, gamma_end)
-        for m in meshes:
-            r = td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end, **_mesh(m))
-            runs[(eps, m)] = r
-            rows.append({"eps": eps, "mesh": m, "l_ele": r.params.l_ele,
-                         "order": r.params.order, "n_dof": r.n_dof, "dt": r.dt,
-                         "onset": r.onset_gamma,
-                         "diff": r.onset_gamma - ref["onset_signal"],
-                         "seconds": r.seconds})
-    return {"runs": runs, "maps": maps, "rows": rows, "eps": eps_values,
-            "meshes": meshes}
-
-
-@lru_cache(maxsize=4)
-def stiff_reed_data(eps=0.01, freq=60e3, zeta=ZETA, gamma0=GAMMA0, mesh="converged",
-                    gamma_end=CONVERGENCE_GAMMA_END):
-    """The converged lossless case with a stiffer reed (``freq`` Hz instead of
-    20 kHz): how much of the residual difference to the map is the reed's.
-
-    Returns
-    -------
-    dict with ``run`` and ``diff`` (onset minus the map signal's onset).
-    """
-    r = td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end,
-               pulsation=2 * math.pi * freq, **_mesh(mesh))
-    ref = map_reference(zeta, eps, gamma0, gamma_end)
-    return {"run": r, "diff": r.onset_gamma - ref["onset_signal"], "freq": freq}
-
-
-@lru_cache(maxsize=4)
-def reed_data(freqs=REED_FREQS, qs=REED_QS, eps=0.01, zeta=ZETA, gamma0=GAMMA0,
-              kappa=td.QUASI_STATIC_REED["kappa"], mesh=REED_MESH,
-              gamma_end=CONVERGENCE_GAMMA_END):
-    """Onset γ against the reed's resonance frequency and Q (lossless bore).
-
-    Returns
-    -------
-    dict with ``freqs``, ``qs``, ``onset`` (array len(qs) × len(freqs)) and
-    ``map`` (:func:`map_reference`).
-    """
-    on = np.full((len(qs), len(freqs)), np.nan)
-    runs = {}
-    for i, q in enumerate(qs):
-        for j, f in enumerate(freqs):
-            r = td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end,
-                       kappa=kappa, pulsation=2 * math.pi * f, qfactor=q, **_mesh(mesh))
-            on[i, j] = r.onset_gamma
-            runs[(q, f)] = r
-    return {"freqs": freqs, "qs": qs, "onset": on, "eps": eps, "kappa": kappa,
-            "mesh": mesh, "runs": runs,
-            "map": map_reference(zeta, eps, gamma0, gamma_end)}
-
-
-def bore_params(effect, eps, zeta=ZETA, gamma0=GAMMA0, mesh=WORK_MESH,
-                gamma_end=BORE_GAMMA_END):
-    """:class:`~clarinet_core.timedomain.RunParams` of one bore effect."""
-    kw = {"lossless": {}, "losses": {"losses": "diffrepr"},
-          "radiation": {"radiation": "unflanged"}, "reed": dict(td.CLARINET_REED),
-          "all": {"losses": "diffrepr", "radiation": "unflanged", **td.CLARINET_REED}}
-    if effect not in kw:
-        raise ValueError(f"effect = {effect!r} must be one of {tuple(kw)}")
-    return td.RunParams(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end,
-                        **_mesh(mesh), **kw[effect])
-
-
-@lru_cache(maxsize=4)
-def bore_data(eps_values=BORE_EPS, effects=BORE_EFFECTS, zeta=ZETA, gamma0=GAMMA0):
-    """Clarinet-like bore (0.5 m cylinder, radius 7 mm), one effect at a time.
-
-    Returns
-    -------
-    dict with ``runs[(effect, eps)]``, ``onset[effect]`` (array over ε),
-    ``gamma_dt`` (the article's lossless prediction, array over ε),
-    ``onset_map`` (the map signal's onset, array over ε), ``lam``
-    (:func:`clarinet_core.timedomain.effective_lambda` for losses, radiation
-    and both), ``gamma_st_lossy`` (static threshold with that λ).
-    """
-    runs = {}
-    onset = {e: np.full(len(eps_values), np.nan) for e in effects}
-    for j, eps in enumerate(eps_values):
-        for e in effects:
-            r = td.run(bore_params(e, eps, zeta, gamma0))
-            runs[(e, eps)] = r
-            onset[e][j] = r.onset_gamma
-    refs = [map_reference(zeta, eps, gamma0, BORE_GAMMA_END) for eps in eps_values]
-    lam = {"losses": td.effective_lambda(losses="diffrepr", radiation="perfectly_open"),
-           "radiation": td.effective_lambda(losses=False, radiation="unflanged"),
-           "all": td.effective_lambda(losses="diffrepr", radiation="unflanged")}
-    g_st = {k: td.lossy_static_threshold(zeta, v["lambda"]) for k, v in lam.items()}
-    return {"eps": eps_values, "effects": effects, "runs": runs, "onset": onset,
-            "gamma_dt": np.array([r["gamma_dt"] for r in refs]),
-            "onset_map": np.array([r["onset_signal"] for r in refs]),
-            "refs": refs, "lam": lam, "gamma_st_lossy": g_st}
+#: the map and the article's prediction, measured like openwind
+map_reference = X.openwind_map_reference
+#: convergence study (lossless, quasi-static reed, mesh refined)
+convergence_data = X.openwind_convergence
+#: the converged case with a stiffer reed
+stiff_reed_data = X.openwind_stiff_reed
+#: onset against the reed's resonance and Q
+reed_data = X.openwind_reed
+#: RunParams of one effect of the clarinet-like bore
+bore_params = X.openwind_bore_params
+#: clarinet-like bore, one effect at a time
+bore_data = X.openwind_bore
 
 
 # --------------------------------------------------------------------------
