@@ -40,15 +40,18 @@ Superstable point
 """
 from __future__ import annotations
 
+import contextlib
 import math
 
+import gmpy2
 import mpmath
 import numpy as np
 from scipy import optimize, special
 
-from ._numeric import (as_result, check_digits, check_lam, check_order,
+from ._numeric import (MPFR, as_result, check_digits, check_lam, check_order,
                        check_positive, check_range, check_sigma, check_zeta,
-                       is_mp, log_effective_sigma, log_precision, param_mpf)
+                       digits_to_bits, is_mp, log_effective_sigma, log_precision,
+                       param_mpf, param_mpfr, to_mpf)
 from .conventions import W_MACRO
 from . import model as _model
 from .envelope import _I_tilde_H, n_perturbation_terms
@@ -70,8 +73,50 @@ __all__ = ["beta", "lam_min", "check_loss", "fixed_point_s", "fixed_point",
 # --------------------------------------------------------------------------
 # parameters
 # --------------------------------------------------------------------------
+def _is_mpfr(*values):
+    """True if any value is a gmpy2 number (or an object array / list of them)."""
+    for v in values:
+        if isinstance(v, MPFR):
+            return True
+        if isinstance(v, np.ndarray) and v.dtype == object and v.size:
+            if isinstance(v.flat[0], MPFR):
+                return True
+        if isinstance(v, (list, tuple)) and v and isinstance(v[0], MPFR):
+            return True
+    return False
+
+
 def _is_hp(*values):
-    return is_mp(*values)
+    return is_mp(*values) or _is_mpfr(*values)
+
+
+def _param(*values):
+    """The reader of parameters for the high-precision numbers among ``values``.
+
+    gmpy2 numbers (the inner computations of this module, in a local
+    ``gmpy2.context``): :func:`clarinet_core._numeric.param_mpfr`, at the
+    context's precision; otherwise :func:`clarinet_core._numeric.param_mpf`,
+    at mpmath's current precision (read, never changed).
+    """
+    return param_mpfr if _is_mpfr(*values) and not is_mp(*values) else param_mpf
+
+
+def _sqrt_of(x):
+    """sqrt for the number type of x (gmpy2, mpmath or float)."""
+    if isinstance(x, MPFR):
+        return gmpy2.sqrt
+    if isinstance(x, mpmath.mpf):
+        return mpmath.sqrt
+    return math.sqrt
+
+
+def _local_bits(digits):
+    """gmpy2 context of ``digits`` decimal digits (the binary precision that
+    ``mpmath.workdps(digits)`` would set), local to the thread and the block:
+    the high-precision parts of this module run inside it on gmpy2 numbers and
+    convert their results to mpmath exactly (:func:`to_mpf`); no global
+    precision is changed."""
+    return gmpy2.context(gmpy2.get_context(), precision=digits_to_bits(digits))
 
 
 def beta(lam):
@@ -82,7 +127,7 @@ def beta(lam):
     """
     check_lam(lam)
     if _is_hp(lam):
-        lam = param_mpf(lam)
+        lam = _param(lam)(lam)
     return (1 - lam) / (1 + lam)
 
 
@@ -122,6 +167,8 @@ def _kappa(zeta, lam):
 
 
 def _lib(*values):
+    if _is_hp(*values) and _param(*values) is param_mpfr:
+        return gmpy2.sqrt, gmpy2.log, gmpy2.atanh, gmpy2.log1p
     if _is_hp(*values):
         return mpmath.sqrt, mpmath.log, mpmath.atanh, mpmath.log1p
     return np.sqrt, np.log, np.arctanh, np.log1p
@@ -132,9 +179,9 @@ def _lib(*values):
 # --------------------------------------------------------------------------
 def _solve_h(gamma, kappa):
     """Root s in [0, 1] of h(s) = s² + κ s (1 - s²) = γ, γ in [0, 1]."""
+    sqrt = _sqrt_of(gamma)
     if kappa == 0:
-        return mpmath.sqrt(gamma) if isinstance(gamma, mpmath.mpf) else math.sqrt(gamma)
-    sqrt = mpmath.sqrt if isinstance(gamma, mpmath.mpf) else math.sqrt
+        return sqrt(gamma)
     return _model._solve_open(gamma, kappa, sqrt)
 
 
@@ -159,8 +206,9 @@ def fixed_point_s(gamma, zeta, *, lam=1.0):
     check_lam(lam)
     check_range("gamma", gamma, 0.0, 1.0)
     if _is_hp(gamma, zeta, lam):
-        g, z = param_mpf(gamma), param_mpf(zeta)
-        return _solve_h(g, _kappa(z, param_mpf(lam)))
+        P = _param(gamma, zeta, lam)
+        g, z = P(gamma), P(zeta)
+        return _solve_h(g, _kappa(z, P(lam)))
     g = np.asarray(gamma, float)
     k = float(_kappa(float(zeta), float(lam)))
     if k == 0:
@@ -176,7 +224,8 @@ def fixed_point(gamma, zeta, *, lam=1.0):
     """
     s = fixed_point_s(gamma, zeta, lam=lam)
     if _is_hp(gamma, zeta, lam):
-        z, la = param_mpf(zeta), param_mpf(lam)
+        P = _param(gamma, zeta, lam)
+        z, la = P(zeta), P(lam)
     else:
         z, la = float(zeta), float(lam)
     return as_result(z * s * (1 - s * s) / (1 + la))
@@ -187,7 +236,8 @@ def fixed_point_p(gamma, zeta, *, lam=1.0):
     (0 without losses)."""
     s = fixed_point_s(gamma, zeta, lam=lam)
     if _is_hp(gamma, zeta, lam):
-        k = _kappa(param_mpf(zeta), param_mpf(lam))
+        P = _param(gamma, zeta, lam)
+        k = _kappa(P(zeta), P(lam))
     else:
         k = float(_kappa(float(zeta), float(lam)))
     return as_result(k * s * (1 - s * s))
@@ -205,7 +255,8 @@ def dG_fixed(gamma, zeta, *, lam=1.0):
     """
     s = fixed_point_s(gamma, zeta, lam=lam)
     hp = _is_hp(gamma, zeta, lam)
-    z, la = (param_mpf(zeta), param_mpf(lam)) if hp else (float(zeta), float(lam))
+    P = _param(gamma, zeta, lam)
+    z, la = (P(zeta), P(lam)) if hp else (float(zeta), float(lam))
     a = z * (1 - 3 * s * s)
     return as_result(la * (a - 2 * s) / (a + 2 * s))
 
@@ -218,7 +269,8 @@ def d2G_fixed(gamma, zeta, *, lam=1.0):
     check_range("gamma", gamma, 0.0, 1.0, lo_open=True)
     s = fixed_point_s(gamma, zeta, lam=lam)
     hp = _is_hp(gamma, zeta, lam)
-    z, la = (param_mpf(zeta), param_mpf(lam)) if hp else (float(zeta), float(lam))
+    P = _param(gamma, zeta, lam)
+    z, la = (P(zeta), P(lam)) if hp else (float(zeta), float(lam))
     return as_result(-8 * la * la * z * (1 + 3 * s * s) / (2 * s + z * (1 - 3 * s * s)) ** 3)
 
 
@@ -253,8 +305,9 @@ def sqrt_gamma_st(zeta, *, lam=1.0):
     """s_st = (β + √(β² + 3ζ²))/(3ζ): the s where F'(p*) = β, i.e. G' = -1 (Eq. L3)."""
     check_loss(zeta, lam)
     if _is_hp(zeta, lam):
-        z, b = param_mpf(zeta), beta(param_mpf(lam))
-        return (b + mpmath.sqrt(b * b + 3 * z * z)) / (3 * z)
+        P = _param(zeta, lam)
+        z, b = P(zeta), beta(P(lam))
+        return (b + _sqrt_of(z)(b * b + 3 * z * z)) / (3 * z)
     z, b = float(zeta), float(beta(float(lam)))
     return (b + math.sqrt(b * b + 3 * z * z)) / (3 * z)
 
@@ -280,7 +333,8 @@ def gamma_st(zeta, *, lam=1.0):
     """
     s = sqrt_gamma_st(zeta, lam=lam)
     if _is_hp(zeta, lam):
-        return _h(s, _kappa(param_mpf(zeta), param_mpf(lam)))
+        P = _param(zeta, lam)
+        return _h(s, _kappa(P(zeta), P(lam)))
     return _h(s, float(_kappa(float(zeta), float(lam))))
 
 
@@ -303,9 +357,10 @@ def gamma_ss(zeta, *, lam=1.0):
     """
     check_zeta(zeta)
     check_lam(lam)
-    s = _model.sqrt_gamma_ss(param_mpf(zeta) if _is_hp(zeta, lam) else float(zeta))
+    P = _param(zeta, lam)
+    s = _model.sqrt_gamma_ss(P(zeta) if _is_hp(zeta, lam) else float(zeta))
     if _is_hp(zeta, lam):
-        return _h(s, _kappa(param_mpf(zeta), param_mpf(lam)))
+        return _h(s, _kappa(P(zeta), P(lam)))
     return float(_h(s, float(_kappa(float(zeta), float(lam)))))
 
 
@@ -472,10 +527,13 @@ def perturbation_taylor(gamma, zeta, order, *, lam=1.0):
     check_range("gamma", gamma, 0.0, 1.0, lo_open=True, hi_open=True)
     mp = _is_hp(gamma, zeta, lam)
     if mp:
+        # mpmath numbers at mpmath's current precision, or gmpy2 numbers at
+        # the current gmpy2 context precision (the sweeps of this module)
+        P = _param(gamma, zeta, lam)
         g = np.atleast_1d(np.array(gamma, dtype=object)).ravel()
-        g = np.array([param_mpf(v) for v in g], dtype=object)
-        one = mpmath.mpf(1)
-        z, la = param_mpf(zeta), param_mpf(lam)
+        g = np.array([P(v) for v in g], dtype=object)
+        one = P(1)
+        z, la = P(zeta), P(lam)
         dtype = object
     else:
         g = np.atleast_1d(np.asarray(gamma, dtype=float)).ravel()
@@ -535,7 +593,7 @@ def perturbation_taylor(gamma, zeta, order, *, lam=1.0):
 
 
 def _shape_like(values, gamma):
-    if isinstance(gamma, mpmath.mpf):
+    if isinstance(gamma, (mpmath.mpf, MPFR)):
         return values[0]
     out = values.reshape(np.shape(gamma))
     return out[()] if out.ndim == 0 else out
@@ -551,8 +609,8 @@ def invariant_curve(gamma, zeta, eps, order=8, *, lam=1.0):
     """φ_ε(γ) = Σ_{i<=K} ε^i φ_i(γ) for the lossy map (Eq. L6)."""
     check_positive("eps", eps)
     terms = perturbation_terms(gamma, zeta, order, lam=lam)
-    if _is_hp(gamma, zeta, lam) and not isinstance(eps, mpmath.mpf):
-        eps = param_mpf(eps)
+    if _is_hp(gamma, zeta, lam) and not isinstance(eps, (mpmath.mpf, MPFR)):
+        eps = _param(gamma, zeta, lam)(eps)
     total = terms[-1]
     for t in reversed(terms[:-1]):
         total = total * eps + t
@@ -566,9 +624,9 @@ def series_residual(gamma, zeta, eps, order, *, lam=1.0, digits=50):
     divides the residual by about 2^{K+1} (checked in the tests).
     """
     check_positive("eps", eps)
-    with mpmath.workdps(digits):
-        g, e = param_mpf(gamma), param_mpf(eps)
-        z, la = param_mpf(zeta), param_mpf(lam)
+    with _local_bits(digits):
+        g, e = param_mpfr(gamma), param_mpfr(eps)
+        z, la = param_mpfr(zeta), param_mpfr(lam)
         a = invariant_curve(g, z, e, order, lam=la)
         b = invariant_curve(g - e, z, e, order, lam=la)
         return float(a - _model.G(b, g, z, lam=la))
@@ -638,34 +696,33 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, *, lam=1.0, digits=None,
     else:
         n_f, k_f, k_low = max(n_st - 1, 0), order, {}
     hp = digits is not None
-    wd = (digits + 10) if hp else 15
-
-    def series(n, k):
+    # high precision: gmpy2 numbers at digits + 10 digits in a local context
+    # (no global precision changes), converted to mpmath exactly at the end
+    ctx = _local_bits(digits + 10) if hp else contextlib.nullcontext()
+    with ctx:
         if hp:
-            with mpmath.workdps(wd):
-                mg = param_mpf(gamma0) + n * param_mpf(eps)
-                return invariant_curve(mg, param_mpf(zeta), param_mpf(eps), k,
-                                       lam=param_mpf(lam))
-        return float(invariant_curve(gam[n], z, e, k, lam=la))
+            zz, ll, ee, g0 = (param_mpfr(v) for v in (zeta, lam, eps, gamma0))
+        else:
+            zz, ll, ee = z, la, e
 
-    def gamma_n(n):
-        return param_mpf(gamma0) + n * param_mpf(eps) if hp else gam[n]
+        def gamma_n(n):
+            return g0 + n * ee if hp else gam[n]
 
-    vals = [None] * (n_b + 1)
-    with mpmath.workdps(wd):
-        zz, ll = (param_mpf(zeta), param_mpf(lam)) if hp else (z, la)
+        def series(n, k):
+            if hp:
+                return invariant_curve(gamma_n(n), zz, ee, k, lam=ll)
+            return float(invariant_curve(gam[n], z, e, k, lam=la))
+
+        vals = [None] * (n_b + 1)
         # below n_f: the series truncated at each γ_n's smallest term (at most
         # max_low_order terms), all points in one batch
         low = [n for n in range(0, n_f) if gam[n] > 0]
         if low:
             kmax = min(max([k_low.get(n, order) for n in low]), max_low_order)
             if hp:
-                with mpmath.workdps(wd):
-                    ee = param_mpf(eps)
-                    gl = np.array([param_mpf(gamma0) + n * ee for n in low], dtype=object)
-                    T = perturbation_terms(gl, param_mpf(zeta), kmax, lam=param_mpf(lam))
+                gl = np.array([gamma_n(n) for n in low], dtype=object)
+                T = perturbation_terms(gl, zz, kmax, lam=ll)
             else:
-                ee = e
                 T = perturbation_terms(gam[low], z, kmax, lam=la)
             for j, n in enumerate(low):
                 k = min(k_low.get(n, order), kmax)
@@ -687,7 +744,10 @@ def invariant_curve_grid(zeta, eps, gamma0, n_last, *, lam=1.0, digits=None,
         if fwd_end is not None:
             gap = float(abs(_model.G(fwd_end, gamma_n(n_st), zz, lam=ll) - vals[n_st]))
             vals[n_st - 1] = fwd_end
-        out = np.array(vals[:n_last + 1], dtype=object if hp else float)
+    if hp:
+        out = np.array([to_mpf(v) for v in vals[:n_last + 1]], dtype=object)
+    else:
+        out = np.array(vals[:n_last + 1], dtype=float)
     info = dict(n_forward_start=n_f, n_st=n_st, n_backward_start=n_b,
                 order_forward_start=k_f, order_backward_start=k_b,
                 junction_gap=gap)
@@ -943,13 +1003,13 @@ def ramp_profile_mp(eps, gamma0, n_iter, gamma_M=None, digits=None):
     from .profiles import ramp_profile
     if digits is None:
         return ramp_profile(eps, gamma0, n_iter, gamma_M)[1:]
-    with mpmath.workdps(int(digits) + 10):
-        g0, e = param_mpf(gamma0), param_mpf(eps)
-        gM = None if gamma_M is None else param_mpf(gamma_M)
+    with _local_bits(int(digits) + 10):
+        g0, e = param_mpfr(gamma0), param_mpfr(eps)
+        gM = None if gamma_M is None else param_mpfr(gamma_M)
         out = []
         for n in range(1, n_iter + 1):
             v = g0 + n * e
-            out.append(v if gM is None or v <= gM else gM)
+            out.append(to_mpf(v if gM is None or v <= gM else gM))
     return out
 
 
@@ -1115,15 +1175,16 @@ def actual_envelope(zeta, eps, gamma0, x0, gamma_M, n_iter, *, lam=1.0,
         # γ_M is reached at n = M off the grid γ_0 + nε: the orbit on the
         # invariant curve at M-1 meets γ_M (as clarinet_core.reference_curve)
         if digits:
-            with mpmath.workdps(digits + 10):
-                ref[M] = _model.G(ref[M - 1], param_mpf(gamma_M), param_mpf(zeta),
-                                  lam=param_mpf(lam))
+            with _local_bits(digits + 10):
+                ref[M] = to_mpf(_model.G(param_mpfr(ref[M - 1]), param_mpfr(gamma_M),
+                                         param_mpfr(zeta), lam=param_mpfr(lam)))
         else:
             ref[M] = float(_model.G(float(ref[M - 1]), float(gamma_M), float(zeta), lam=float(lam)))
     if M < n_iter:
         if digits:
-            with mpmath.workdps(digits + 10):
-                xs = fixed_point(param_mpf(gamma_M), param_mpf(zeta), lam=param_mpf(lam))
+            with _local_bits(digits + 10):
+                xs = to_mpf(fixed_point(param_mpfr(gamma_M), param_mpfr(zeta),
+                                        lam=param_mpfr(lam)))
         else:
             xs = float(fixed_point(gamma_M, zeta, lam=lam))
         ref[M + 1:] = xs
