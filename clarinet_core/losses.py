@@ -37,6 +37,16 @@ Static threshold (Eq. L3)
 Superstable point
     ``G' = 0`` ⇔ ``q = 1``: the same ``s_ss`` as without losses
     (:func:`clarinet_core.model.sqrt_gamma_ss`), at ``γ_ss = h(s_ss)``.
+
+Numbers and precision
+---------------------
+float64, mpmath numbers (computed at mpmath's current precision, read and
+never changed) and gmpy2 numbers (at the current gmpy2 context precision).
+The functions that take ``digits`` compute on gmpy2 numbers in a local,
+thread-local ``gmpy2.context`` of that precision and return mpmath numbers
+converted exactly, as the lossless core does
+(:mod:`clarinet_core._numeric`, "Precision is local"): no global precision
+is changed, and concurrent calls at different digits are independent.
 """
 from __future__ import annotations
 

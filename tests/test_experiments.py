@@ -1,5 +1,8 @@
 """Tests of clarinet_core.experiments: the article's named cases, computed once."""
+import ast
+import inspect
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -127,3 +130,136 @@ def test_display_names_of_the_examples_are_the_same_cases():
     assert X.case("interruption_below") == X.case("sim06")
     assert X.case("interruption_near") == X.case("sim09")
     assert X.interruption_below is X.sim06 and X.interruption_near is X.sim09
+
+
+# --------------------------------------------------------------------------
+# one cache: nothing but experiments.py memoises physics (issue 8)
+# --------------------------------------------------------------------------
+_PACKAGE = Path(X.__file__).parent
+_MEMO = {"lru_cache", "cache"}
+
+
+def _memo_uses(source):
+    """Lines where a source uses functools.lru_cache / functools.cache (import or attribute)."""
+    hits = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.ImportFrom) and node.module == "functools":
+            hits += [node.lineno for a in node.names if a.name in _MEMO]
+        elif (isinstance(node, ast.Attribute) and node.attr in _MEMO
+              and isinstance(node.value, ast.Name) and node.value.id == "functools"):
+            hits.append(node.lineno)
+    return hits
+
+
+def test_memo_scanner_finds_every_spelling():
+    # the scanner of the next test, on the three spellings (and not on functools.wraps)
+    assert _memo_uses("from functools import lru_cache\n") == [1]
+    assert _memo_uses("import functools\n@functools.cache\ndef f(): pass\n") == [2]
+    assert _memo_uses("import functools as ft\nfrom functools import cache as c\n") == [2]
+    assert _memo_uses("import functools\n@functools.wraps(g)\ndef f(): pass\n") == []
+
+
+def test_no_module_but_experiments_uses_functools_caches():
+    offenders = {}
+    for path in sorted(_PACKAGE.rglob("*.py")):
+        if path == _PACKAGE / "experiments.py":
+            continue
+        lines = _memo_uses(path.read_text(encoding="utf-8"))
+        if lines:
+            offenders[str(path.relative_to(_PACKAGE))] = lines
+    assert offenders == {}, ("physics is cached only by clarinet_core.experiments.cached "
+                             f"(issue 8); functools caches in {offenders}")
+
+
+# --------------------------------------------------------------------------
+# the cases of the chapters beyond the article: defaults, computed once
+# --------------------------------------------------------------------------
+def _defaults(func):
+    return {k: p.default for k, p in inspect.signature(func).parameters.items()
+            if p.default is not inspect.Parameter.empty}
+
+
+@pytest.mark.parametrize("name", ["lossy_dyn_bif", "lossy_onset_table", "lossy_static_diagram",
+                                  "openwind_convergence", "openwind_stiff_reed",
+                                  "openwind_reed", "openwind_bore"])
+def test_beyond_article_cases_are_the_defaults_of_their_functions(name):
+    d = _defaults(getattr(X, name))
+    assert {k: d[k] for k in X.CASES[name]} == dict(X.CASES[name])
+
+
+def test_lossy_sim06_sim09_cases():
+    # the chapter's λ = 0.95 versions of §5.1 and §5.2 (the article's ζ, ε, γ_0, x_0, γ_M)
+    d = _defaults(X.lossy_interrupted_ramp)
+    assert {k: d[k] for k in X.CASES["lossy_sim06"]} == dict(X.CASES["lossy_sim06"])
+    for k in ("zeta", "eps", "gamma0", "x0", "gamma_M", "digits"):
+        assert X.CASES["lossy_sim06"][k] == X.CASES["sim06"][k]
+        assert X.CASES["lossy_sim09"][k] == X.CASES["sim09"][k]
+
+
+def test_timedomain_figure_constants_are_the_cases():
+    from clarinet_core.figures import timedomain_figs as F
+    assert F.CONVERGENCE_EPS == X.CASES["openwind_convergence"]["eps_values"]
+    assert F.CONVERGENCE_MESHES == X.CASES["openwind_convergence"]["meshes"]
+    assert F.REED_FREQS == X.CASES["openwind_reed"]["freqs"]
+    assert F.BORE_EPS == X.CASES["openwind_bore"]["eps_values"]
+    assert (F.WORK_MESH, F.REED_MESH) == ("medium", "fine")
+
+
+_SMALL_LOSSY = [
+    ("lossy_gamma_st", ((0.5,), 10), dict(zetas=[0.5], n=10)),
+    ("lossy_I_tilde", (0.5, (1.0, 0.95), 0.05, 2, 20),
+     dict(zeta=0.5, lams=[1.0, 0.95], eps=0.05, order=2, n=20)),
+    ("lossy_dyn_bif", (0.5, 0.95, 0.02, 0.0, 0.0, (12,)), dict(eps=0.02, digits=[12])),
+    ("lossy_interrupted_ramp", (0.5, 0.95, 0.05, 1e-4, 0.5, 0.6, 20, 0.0, 5),
+     dict(eps=0.05, digits=20, n_after=5)),
+    ("lossy_gamma_dt", (0.5, 0.02, 0.0, (1.0, 0.95), (12,)),
+     dict(eps=0.02, lams=np.array([1.0, 0.95]), digits=(12,))),
+    ("lossy_static_diagram", (0.5, 0.9, 2.5, 20), dict(n=20)),
+    ("lossy_onset_table", (0.5, 0.02, 0.0, (1.0, 0.95), 20),
+     dict(eps=0.02, lams=(1.0, 0.95), digits=20)),
+    ("openwind_map_reference", (0.5, 0.02, 0.1, 0.4), dict(zeta=0.5, eps=0.02, gamma0=0.1,
+                                                           gamma_end=0.4)),
+]
+
+
+@pytest.mark.parametrize("name, args, kwargs", _SMALL_LOSSY, ids=[c[0] for c in _SMALL_LOSSY])
+def test_beyond_article_case_is_computed_once(name, args, kwargs):
+    f = getattr(X, name)
+    a = f(*args)
+    assert f(**kwargs) is a            # same case, spelled differently: the same object
+
+
+_SMALL_OPENWIND = [
+    ("openwind_convergence", dict(eps_values=(0.02,), meshes=("coarse",), gamma_end=0.4)),
+    ("openwind_stiff_reed", dict(eps=0.02, mesh="coarse", gamma_end=0.4)),
+    ("openwind_reed", dict(freqs=(20e3,), qs=(0.5,), eps=0.02, mesh="coarse", gamma_end=0.4)),
+    ("openwind_bore", dict(eps_values=(0.02,), effects=("lossless",), mesh="coarse",
+                           gamma_end=0.4)),
+]
+
+
+@pytest.mark.parametrize("name, kwargs", _SMALL_OPENWIND, ids=[c[0] for c in _SMALL_OPENWIND])
+def test_openwind_case_is_computed_once(name, kwargs, tmp_path, monkeypatch):
+    pytest.importorskip("openwind")
+    monkeypatch.setenv("CLARINET_OPENWIND_CACHE", str(tmp_path / "cache"))
+    f = getattr(X, name)
+    a = f(**kwargs)
+    assert f(*[kwargs.get(k, v) for k, v in _defaults(f).items()]) is a
+
+
+def test_figure_and_ledger_names_are_the_cases():
+    """The names the chapters call are the cases of experiments.py (one computation)."""
+    from clarinet_core import claims_losses
+    from clarinet_core.figures import losses_figs as LF, timedomain_figs as F
+    assert LF.interrupted_data is X.lossy_interrupted_ramp
+    assert LF.dyn_bif_data is X.lossy_dyn_bif and LF.gamma_dt_data is X.lossy_gamma_dt
+    assert claims_losses.onset_table is X.lossy_onset_table
+    assert F.convergence_data is X.openwind_convergence and F.bore_data is X.openwind_bore
+
+
+def test_lossy_sim09_is_the_figure_and_ledger_L13_computation():
+    from clarinet_core.figures import losses_figs as LF
+    # Fig. sim09 with losses (the chapter's call) and ledger row L13 (positional call before)
+    d = LF.interrupted_data(0.5, 0.95, 0.005, 1e-4, 0.5, 0.9, 60, 0.0)
+    assert X.lossy_sim09() is d
+    assert not d["act"]["w"].flags.writeable
