@@ -11,12 +11,14 @@ from __future__ import annotations
 
 import math
 
+import gmpy2
 import numpy as np
 from scipy import optimize
 
 from . import experiments as X
 from . import losses as L
 from .article import branch_name
+from ._numeric import digits_to_bits
 from .claims._registry import DIFFERS, REPRODUCED, Claim, whole_claim
 from .model import G, dG
 
@@ -130,6 +132,30 @@ def claim_gamma_ss():
                                         for la, (g, d) in vals.items()), dict(values=vals))
 
 
+def _secant(f, x0, maxsteps=30):
+    """Root of f near x0 by the secant method from x0 and x0 + 1/4 (the
+    iteration of ``mpmath.findroot``'s default solver), on gmpy2 numbers at
+    the current gmpy2 context precision; stops when a step is below
+    2^10 ulp."""
+    tol = gmpy2.mpfr(2) ** (10 - gmpy2.get_context().precision)
+    x1 = x0 + gmpy2.mpfr("0.25")
+    f0 = f(x0)
+    for _ in range(maxsteps):
+        f1 = f(x1)
+        step = x1 - x0
+        if not step:
+            break
+        slope = (f1 - f0) / step
+        if not slope:
+            break
+        x0, x1, f0 = x1, x1 - f1 / slope, f1
+        if abs(step) < tol * max(1, abs(x1)):
+            break
+    if abs(f(x1)) > tol:
+        raise ValueError(f"no root of f near {x0}: |f| = {float(abs(f(x1))):.1e}")
+    return x1
+
+
 def _two_state(x, g, la, z=0.5, n=4000):
     for _ in range(n):
         x = float(G(x, g, z, lam=la))
@@ -158,14 +184,14 @@ def claim_extinction():
 @whole_claim("L07", SECTION)
 def claim_beating():
     """The two-state regime starts beating at γ_b(ζ, λ) (λ = 1: 1/2)."""
-    import mpmath
     z, la = 0.5, 0.9
     gb = L.gamma_beating(z, lam=la)
 
     def max_delta(g):
-        with mpmath.workdps(30):
-            gg, zz, ll = mpmath.mpf(g), mpmath.mpf(z), mpmath.mpf(la)
-            a = mpmath.findroot(lambda x: G(G(x, gg, zz, lam=ll), gg, zz, lam=ll) - x, mpmath.mpf("0.27"))
+        # 30 digits in a local gmpy2 context (no global precision is changed)
+        with gmpy2.context(gmpy2.get_context(), precision=digits_to_bits(30)):
+            gg, zz, ll = gmpy2.mpfr(g), gmpy2.mpfr(z), gmpy2.mpfr(la)     # the floats, exactly
+            a = _secant(lambda x: G(G(x, gg, zz, lam=ll), gg, zz, lam=ll) - x, gmpy2.mpfr("0.27"))
             b = G(a, gg, zz, lam=ll)
             return float(max(gg - (a - ll * b), gg - (b - ll * a)))
     lo, hi = max_delta(gb - 0.002), max_delta(gb + 0.002)

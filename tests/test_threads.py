@@ -11,6 +11,7 @@ import mpmath
 import pytest
 
 import clarinet_core as cc
+from clarinet_core import claims_losses
 from clarinet_core import experiments as X
 from clarinet_core import losses as L
 
@@ -101,6 +102,7 @@ def test_concurrent_lossy_envelopes_equal_serial_ones():
     lambda: L.ramp_profile_mp(0.01, 1e-4, 20, gamma_M=0.1, digits=40),
     lambda: L.simulate_ramp(0.5, 0.01, 1e-4, 0.5, 20, lam=0.95, digits=40),
     lambda: X.interrupted_ramp(0.5, 0.01, 1e-4, 0.5, 0.6, digits=30, n_after=5),
+    lambda: claims_losses.claim_beating(),         # ledger row L07 (30 digits)
 ])
 def test_lossy_calls_change_no_global_precision(call):
     before = (mpmath.mp.prec, gmpy2.get_context().precision)
