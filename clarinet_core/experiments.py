@@ -116,12 +116,12 @@ CASES = _freeze({
     "lossy_onset_table": _freeze(dict(zeta=0.5, eps=1e-3, gamma0=0.0,
                                       lams=(1.0, 0.98, 0.95, 0.9), digits=200)),
     "lossy_static_diagram": _freeze(dict(zeta=0.5, lam=0.9, gamma_max=2.5)),
-    # beyond the article (2): openwind.  The reed and bore studies use the
-    # "medium" mesh, whose onset is within 1e-3 of the converged mesh's at
-    # ε = 0.01 (convergence table) at a tenth of the cost; the reed study the
-    # "fine" one: openwind's time step follows the bore's mesh (CFL), and the
-    # medium mesh's (1.9e-5 s) does not resolve a 20 kHz reed (ω_r dt = 2.4),
-    # the fine mesh's (3.8e-6 s) does (ω_r dt = 0.48).
+    # beyond the article (2): openwind.  The bore study uses the "medium"
+    # mesh, whose onset is within 1e-3 of the converged mesh's at ε = 0.01
+    # (convergence table) at a tenth of the cost; the reed study the "fine"
+    # one: openwind's time step follows the bore's mesh (CFL), and the medium
+    # mesh's (1.9e-5 s) does not resolve a 20 kHz reed (ω_r dt = 2.4), the
+    # fine mesh's (3.8e-6 s) does (ω_r dt = 0.48).
     "openwind_convergence": _freeze(dict(
         eps_values=(0.01, 0.005), meshes=("coarse", "default", "medium", "fine", "converged"),
         zeta=0.5, gamma0=0.1, gamma_end=0.75)),
