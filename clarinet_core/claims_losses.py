@@ -10,13 +10,15 @@ anything).  The integrator registers :func:`all_loss_claims` in the ledger.
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
+import gmpy2
 import numpy as np
 from scipy import optimize
 
+from . import experiments as X
 from . import losses as L
 from .article import branch_name
+from ._numeric import digits_to_bits
 from .claims._registry import DIFFERS, REPRODUCED, Claim, whole_claim
 from .model import G, dG
 
@@ -130,6 +132,30 @@ def claim_gamma_ss():
                                         for la, (g, d) in vals.items()), dict(values=vals))
 
 
+def _secant(f, x0, maxsteps=30):
+    """Root of f near x0 by the secant method from x0 and x0 + 1/4 (the
+    iteration of ``mpmath.findroot``'s default solver), on gmpy2 numbers at
+    the current gmpy2 context precision; stops when a step is below
+    2^10 ulp."""
+    tol = gmpy2.mpfr(2) ** (10 - gmpy2.get_context().precision)
+    x1 = x0 + gmpy2.mpfr("0.25")
+    f0 = f(x0)
+    for _ in range(maxsteps):
+        f1 = f(x1)
+        step = x1 - x0
+        if not step:
+            break
+        slope = (f1 - f0) / step
+        if not slope:
+            break
+        x0, x1, f0 = x1, x1 - f1 / slope, f1
+        if abs(step) < tol * max(1, abs(x1)):
+            break
+    if abs(f(x1)) > tol:
+        raise ValueError(f"no root of f near {x0}: |f| = {float(abs(f(x1))):.1e}")
+    return x1
+
+
 def _two_state(x, g, la, z=0.5, n=4000):
     for _ in range(n):
         x = float(G(x, g, z, lam=la))
@@ -158,14 +184,14 @@ def claim_extinction():
 @whole_claim("L07", SECTION)
 def claim_beating():
     """The two-state regime starts beating at γ_b(ζ, λ) (λ = 1: 1/2)."""
-    import mpmath
     z, la = 0.5, 0.9
     gb = L.gamma_beating(z, lam=la)
 
     def max_delta(g):
-        with mpmath.workdps(30):
-            gg, zz, ll = mpmath.mpf(g), mpmath.mpf(z), mpmath.mpf(la)
-            a = mpmath.findroot(lambda x: G(G(x, gg, zz, lam=ll), gg, zz, lam=ll) - x, mpmath.mpf("0.27"))
+        # 30 digits in a local gmpy2 context (no global precision is changed)
+        with gmpy2.context(gmpy2.get_context(), precision=digits_to_bits(30)):
+            gg, zz, ll = gmpy2.mpfr(g), gmpy2.mpfr(z), gmpy2.mpfr(la)     # the floats, exactly
+            a = _secant(lambda x: G(G(x, gg, zz, lam=ll), gg, zz, lam=ll) - x, gmpy2.mpfr("0.27"))
             b = G(a, gg, zz, lam=ll)
             return float(max(gg - (a - ll * b), gg - (b - ll * a)))
     lo, hi = max_delta(gb - 0.002), max_delta(gb + 0.002)
@@ -235,26 +261,9 @@ def claim_erf_B():
                  + " (a factor exp of that in B, half of it in √B)", dict(max_abs_log=out))
 
 
-@lru_cache(maxsize=4)
-def onset_table(zeta=0.5, eps=1e-3, gamma0=0.0, lams=(1.0, 0.98, 0.95, 0.9), digits=200):
-    """γ_st, predicted γ_dt (noiseless) and the onset simulated at ``digits``
-    digits (first n > 10 with |x_n - x_{n-1}| > 0.01, x_0 = 0) for each λ.
-
-    Returns
-    -------
-    list of dict(lam, gamma_st, gamma_dt, n_onset, gamma_onset); NaN / None
-    where there is none below γ = 1.
-    """
-    rows = []
-    for la in lams:
-        try:
-            gdt = L.dynamic_threshold(zeta, eps, gamma0, lam=la)
-        except ValueError:
-            gdt = math.nan
-        n, g = L.simulated_onset(zeta, eps, gamma0, lam=la, digits=digits)
-        rows.append(dict(lam=la, gamma_st=L.gamma_st(zeta, lam=la), gamma_dt=gdt,
-                         n_onset=n, gamma_onset=math.nan if g is None else g))
-    return rows
+#: γ_st, γ_dt and the 200-digit onset for each λ (ledger row L11): the named
+#: case :func:`clarinet_core.experiments.lossy_onset_table`, computed once
+onset_table = X.lossy_onset_table
 
 
 @whole_claim("L11", SECTION)
@@ -294,8 +303,7 @@ def claim_onset_finite_precision():
 @whole_claim("L13", SECTION)
 def claim_recipe():
     """The recipe of Fig. algo with losses against the simulated interrupted ramp (sim09 setting)."""
-    from .figures.losses_figs import interrupted_data
-    d = interrupted_data(0.5, 0.95, 0.005, 1e-4, 0.5, 0.9, 60, 0.0)
+    d = X.lossy_sim09()          # ζ = 0.5, λ = 0.95, ε = 0.005, γ_M = 0.9, 60 digits
     P, A = d["pred"], d["act"]
     n_obs = next((int(n) for n in range(P.N_lin, len(A["w"])) if A["w"][n] > 0.1), None)
     n_pred = next((int(n) for n in range(P.N_lin, len(P.log_w)) if P.log_w[n] > math.log(0.1)), None)
