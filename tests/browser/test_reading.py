@@ -26,6 +26,10 @@ page, the width and the elements:
   on a table directive).  A label matches with its prefix ("eq:sol_stat") or
   without it ("sol_stat") when the bare name cannot be an ordinary word
   (it has a digit, "_", "-", ":" or an inner capital);
+* ``test_display_math_fits``: no display equation (MathJax
+  ``mjx-container[display="true"]``) is wider than its room, the column less
+  its equation number, so that none scrolls sideways (``WIDE_MATH_ALLOWED``
+  lists the exceptions, each with its reason);
 * ``test_punctuation_stays_with_math``: no "." "," ";" ":" ")" after an
   inline formula starts a new line (book/_js/math-punctuation.js);
 * ``test_no_raw_myst_markup``: no MyST source left in the prose (a
@@ -247,8 +251,30 @@ JS_COLLECT = r"""([tol, mapId]) => {
     if (pr.height > 0 && pr.top >= mr.bottom - 2)
       strayPunct.push(`${describe(m.closest('p, li, figcaption, dd, td') || m)}: "${t.nodeValue.slice(0, 12)}" starts a line after ${m.textContent.slice(0, 40)}`);
   }
+  // ---- display equations wider than the room they have (they scroll)
+  const wideMath = [];
+  const mathItems = (window.MathJax && MathJax.startup && MathJax.startup.document
+                     && MathJax.startup.document.getMathItemsWithin)
+      ? MathJax.startup.document.getMathItemsWithin(art) : [];
+  for (const c of art.querySelectorAll('mjx-container[display="true"]')) {
+    if (!rendered(c)) continue;
+    const m = c.querySelector(':scope > mjx-math') || c;
+    const [l, r] = extent(m);
+    const cs = getComputedStyle(c), cr = c.getBoundingClientRect();
+    const room = c.clientWidth - parseFloat(cs.paddingLeft) - parseFloat(cs.paddingRight);
+    const outside = cr.right > colR + tol || cr.left < colL - tol;
+    if (r - l <= room + tol && !outside) continue;
+    const div = c.closest('div.math');
+    const eqno = div && div.querySelector('.eqno');
+    const item = mathItems.find(i => i.typesetRoot === c);
+    const sec = c.closest('section[id]');
+    wideMath.push({id: div && div.id ? div.id : '', eqno: eqno ? eqno.textContent.replace(/#/g, '').trim() : '',
+                   width: rounded(r - l), room: rounded(room), outside: outside,
+                   where: sec ? sec.id : '',
+                   tex: item ? item.math.replace(/\s+/g, ' ').trim() : ''});
+  }
   return {overflow, clipped, scrollers, headings, texts, figures, explorers, audio, strayPunct,
-          column: [rounded(colL), rounded(colR)]};
+          wideMath, column: [rounded(colL), rounded(colR)]};
 }"""
 
 JS_MATHJAX_DONE = """async () => {
@@ -355,6 +381,31 @@ def test_scrollbars_visible(collected, page_name, width):
            + ("scrollbar-width: none" if s["hidden"] else f"a {s['bar']} px scrollbar")
            for s in info["scrollers"] if s["hidden"] or s["bar"] < 3]
     _fail(page_name, width, "scroll container(s) without a visible scrollbar", bad)
+
+
+#: Display equations allowed to be wider than the column (they scroll in their
+#: box, with the visible scrollbar of ``test_scrollbars_visible``):
+#: ``(page, id of the div.math or the start of its TeX, width)`` -> the reason
+#: it cannot be broken.  Keep it short: break long equations into rows instead.
+WIDE_MATH_ALLOWED: dict[tuple[str, str, str], str] = {}
+
+
+def _allowed(page_name: str, width: str, eq: dict) -> bool:
+    return any(p == page_name and w == width and (key == eq["id"] or eq["tex"].startswith(key))
+               for (p, key, w) in WIDE_MATH_ALLOWED)
+
+
+@pytest.mark.parametrize("page_name,width", CASES)
+def test_display_math_fits(collected, page_name, width):
+    """No display equation is wider than the room it has in the column (the
+    column less its equation number): a reader sees all of it, with no
+    sideways scrolling.  Long equations are broken into aligned rows."""
+    info = collected(page_name, width)
+    bad = [f"{e['eqno'] or 'unnumbered'} ({e['id'] or 'no id'}, section #{e['where']}): "
+           f"{e['width']} px in {e['room']} px{' (outside the column)' if e['outside'] else ''}: "
+           f"{e['tex'][:120]}"
+           for e in info["wideMath"] if not _allowed(page_name, width, e)]
+    _fail(page_name, width, "display equation(s) wider than the column", bad)
 
 
 @pytest.mark.parametrize("page_name,width", CASES)
