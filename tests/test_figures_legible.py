@@ -89,7 +89,7 @@ def _plot_functions():
 
 def _small_timedomain():
     from clarinet_core.figures import timedomain_figs as T
-    return T.convergence_data(eps_values=(0.02,), meshes=("coarse",), gamma_end=0.4)
+    return T.convergence_data(eps_values=(0.02,), meshes=("coarse", "converged"), gamma_end=0.4)
 
 
 def _small_bore():

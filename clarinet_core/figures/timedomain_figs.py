@@ -129,9 +129,11 @@ def plot_onset_vs_mesh(data, ax=None):
         order = np.argsort(n)
         ax.semilogx(np.array(n)[order], np.array([r["onset"] for r in rows])[order],
                     "o-", color=color, label=f"openwind, ε = {eps:g}")
-        for k in order:
+        for k in order:       # the finest mesh's name to the left: it stays in the axes
+            last = k == order[-1] and len(order) > 1
             ax.annotate(rows[k]["mesh"], (n[k], rows[k]["onset"]), fontsize=8,
-                        xytext=(3, -9), textcoords="offset points", color=color)
+                        xytext=(-3 if last else 3, -9), textcoords="offset points",
+                        ha="right" if last else "left", color=color)
         ref = data["maps"][eps]
         ax.axhline(ref["onset_signal"], color=color, ls="--", lw=1,
                    label=f"map, ε = {eps:g}")
