@@ -322,7 +322,7 @@ def bench_sliders():
     print(f"    (load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores at the start; "
           "times are wall-clock, slower on a busy machine)")
     import clarinet_core.figures as figs
-    for modname in figs.MODULES:
+    for modname in figs.MODULES + figs.BEYOND_MODULES:
         mod = importlib.import_module(f"clarinet_core.figures.{modname}")
         for case in getattr(mod, "BENCHMARK_CASES", []):
             name, func, kwargs, kind = case

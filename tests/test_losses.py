@@ -10,6 +10,7 @@ import math
 import mpmath
 import numpy as np
 import pytest
+from clarinet_core.figures import losses_figs as _LF
 
 import clarinet_core as cc
 from clarinet_core import losses as L
@@ -376,3 +377,15 @@ def test_figure_out_of_domain_lambda_names_lam():
     from clarinet_core.figures import losses_figs as LF
     with pytest.raises(ValueError, match="lam"):
         LF.fig_I_tilde(zeta=0.2, lam=0.6)
+
+
+@pytest.mark.parametrize("case", _LF.BENCHMARK_CASES, ids=lambda c: c[0])
+def test_benchmark_cases_render(case):
+    # make benchmark times these explorer starts: they must draw as the chapter does
+    import matplotlib
+    import matplotlib.pyplot as plt
+    name, func, kwargs, kind = case
+    assert kind in ("analytic", "simulation")
+    fig = func(**kwargs)
+    assert isinstance(fig, matplotlib.figure.Figure)
+    plt.close(fig)

@@ -28,6 +28,8 @@ Modules, by what they show (the article's labels in each docstring):
 from ._style import COLORS, axes_for, make_figure, new_figure  # noqa: F401
 
 MODULES = ("static", "envelopes", "noise", "prediction", "interruption", "series")
+#: modules of the chapters beyond the article that have explorers (benchmarked too)
+BEYOND_MODULES = ("losses_figs", "attacks_figs", "timedomain_figs")
 
 
 def save_readme_figure(path="docs/readme_figure.png", dpi=90):

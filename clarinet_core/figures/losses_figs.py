@@ -23,7 +23,8 @@ __all__ = ["gamma_st_data", "plot_gamma_st", "fig_gamma_st",
            "dyn_bif_data", "plot_dyn_bif", "fig_dyn_bif",
            "interrupted_data", "plot_interrupted", "fig_sim06_lossy", "fig_sim09_lossy",
            "gamma_dt_data", "plot_gamma_dt", "fig_gamma_dt", "lossy_attack_audio",
-           "static_diagram_data", "plot_static_diagram", "fig_static_diagram", "lam_slider"]
+           "static_diagram_data", "plot_static_diagram", "fig_static_diagram", "lam_slider",
+           "BENCHMARK_CASES"]
 
 LAM_STYLE = {1.0: "k", 0.98: "tab:blue", 0.95: "tab:orange", 0.9: "tab:red"}
 
@@ -289,3 +290,19 @@ def lam_slider(value=0.95, lo=0.8, hi=1.0):
     return widgets.FloatSlider(value=value, min=lo, max=hi, step=0.005, description="λ",
                                readout_format=".3f", continuous_update=False,
                                style={"description_width": "initial"})
+
+
+#: explorer updates of the chapter, timed by ``make benchmark`` (their sliders'
+#: start values; the fig_* of this module are plain functions, drawn anew)
+BENCHMARK_CASES = [
+    ("Losses: γ_st against λ (explorer default)", fig_gamma_st,
+     {"lam": 0.95, "zeta": 0.5, "eps": 1e-3, "sigma": 1e-12}, "analytic"),
+    ("Losses: Ĩ with losses (explorer default)", fig_I_tilde,
+     {"lam": 0.95, "zeta": 0.5, "eps": 0.05, "sigma": 1e-12}, "analytic"),
+    ("Losses: dynamic bifurcation (explorer default)", fig_dyn_bif,
+     {"lam": 0.95, "zeta": 0.5, "eps": 1e-3, "sigma": 1e-200}, "simulation"),
+    ("Losses: γ_dt against λ (explorer default)", fig_gamma_dt,
+     {"lam": 0.95, "zeta": 0.5, "eps": 1e-3, "sigma": 1e-200, "n_lam": 5}, "simulation"),
+    ("Losses: interrupted ramp (explorer default)", fig_sim06_lossy,
+     {"lam": 0.95, "zeta": 0.5, "eps": 0.01, "sigma": 1e-200, "digits": 30}, "simulation"),
+]
