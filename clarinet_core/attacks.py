@@ -68,6 +68,7 @@ import gmpy2
 import mpmath
 import numpy as np
 
+from ._numeric import digits_to_bits, to_mpf
 from .envelope import I_tilde, W_MACRO, dynamic_threshold
 from .fixed_point import GAMMA_ST, dG_fixed, fixed_point, gamma_ss
 from .invariant import perturbation_terms
@@ -82,6 +83,47 @@ __all__ = ["linear_ramp", "interrupted_ramp", "exponential_attack",
            "log_B_laplace", "invariant_orbit", "ProfilePrediction",
            "predict_profile", "onset_index", "ONSET_LEVEL", "ONSET_N_MIN",
            "equivalent_ramp", "ensemble_threshold"]
+
+# --------------------------------------------------------------------------
+# precision is local (clarinet_core._numeric): no global precision is changed
+# --------------------------------------------------------------------------
+def _local_mp(digits):
+    """A private mpmath context at ``digits`` decimal digits.
+
+    For the special functions of the high-precision profiles (``expm1``,
+    ``cospi``), which gmpy2 lacks (cospi) or rounds differently in rare last
+    bits (mpmath's are not correctly rounded): the same algorithms as mpmath's
+    global context, hence the same bits as ``mpmath.workdps(digits)`` gave,
+    with a precision that belongs to this call only (thread-safe).  Its
+    numbers are converted exactly to global mpmath numbers by :func:`_to_global`.
+    """
+    ctx = mpmath.MPContext()
+    ctx.dps = digits
+    return ctx
+
+
+def _to_global(v):
+    """A number of a private mpmath context as an ``mpmath.mpf``, exactly."""
+    return mpmath.mp.make_mpf(v._mpf_)
+
+
+def _abs_differences(a, b, digits):
+    """``|a_n - b_n|`` as floats, each difference rounded to ``digits`` digits.
+
+    ``a``, ``b``: sequences of mpmath numbers (floats are taken exactly).
+    mpmath's own kernel (:mod:`mpmath.libmp`) with the precision passed
+    explicitly: the operations that ``float(abs(a - b))`` performs under
+    ``mpmath.workdps(digits)`` (one correctly rounded subtraction, then the
+    rounding to float64), hence the same bits, with no global precision read
+    or changed.
+    """
+    prec, lib = digits_to_bits(digits), mpmath.libmp
+
+    def raw(v):
+        return v._mpf_ if isinstance(v, mpmath.mpf) else lib.from_float(float(v))
+    return np.array([lib.to_float(lib.mpf_abs(lib.mpf_sub(raw(u), raw(v), prec, "n")), rnd="n")
+                     for u, v in zip(a, b)], dtype=float)
+
 
 #: onset: first n > ONSET_N_MIN with |x_n - x_{n-1}| > ONSET_LEVEL (issue 12)
 ONSET_LEVEL = 0.01
@@ -193,10 +235,10 @@ def exponential_attack(gamma_M, tau, n_iter, gamma0=0.0, digits=None):
     t = _check("tau", tau, 0.0, math.inf, lo_open=True)
     n = _check_int("n_iter", n_iter, 1)
     if digits is not None:
-        with mpmath.workdps(_check_int("digits", digits, 5) + 10):
-            a, b, c = (mpmath.mpf(repr(v)) for v in (g0, gm, t))
-            return np.array([a + (b - a) * -mpmath.expm1(-k / c) for k in range(n + 1)],
-                            dtype=object)
+        ctx = _local_mp(_check_int("digits", digits, 5) + 10)
+        a, b, c = (ctx.mpf(repr(v)) for v in (g0, gm, t))
+        return np.array([_to_global(a + (b - a) * -ctx.expm1(-k / c)) for k in range(n + 1)],
+                        dtype=object)
     return g0 + (gm - g0) * -np.expm1(-np.arange(n + 1, dtype=float) / t)
 
 
@@ -221,10 +263,10 @@ def raised_cosine_attack(gamma_M, n_rise, n_iter, gamma0=0.0, digits=None):
     m = _check_int("n_rise", n_rise, 2)
     n = _check_int("n_iter", n_iter, 1)
     if digits is not None:
-        with mpmath.workdps(_check_int("digits", digits, 5) + 10):
-            a, b = mpmath.mpf(repr(g0)), mpmath.mpf(repr(gm))
-            return np.array([a + (b - a) * (1 - mpmath.cospi(mpmath.mpf(min(k, m)) / m)) / 2
-                             for k in range(n + 1)], dtype=object)
+        ctx = _local_mp(_check_int("digits", digits, 5) + 10)
+        a, b = ctx.mpf(repr(g0)), ctx.mpf(repr(gm))
+        return np.array([_to_global(a + (b - a) * (1 - ctx.cospi(ctx.mpf(min(k, m)) / m)) / 2)
+                         for k in range(n + 1)], dtype=object)
     k = np.minimum(np.arange(n + 1, dtype=float), m)
     return g0 + (gm - g0) * (1 - np.cos(np.pi * k / m)) / 2
 
@@ -563,8 +605,9 @@ def invariant_orbit(zeta, gammas, digits=None, order=2):
                 back = G_inverse(back, gr[n], zr)
                 vals[n - 1] = back
             gap = float(abs(G(vals[n_st], gr[n_st + 1], zr) - vals[n_st + 1]))
-        with mpmath.workdps(digits):
-            out = np.array([mpmath.mpf(v) for v in vals], dtype=object)
+        # rounded to ``digits`` digits, exactly as mpmath.mpf(v) at that precision
+        prec = digits_to_bits(digits)
+        out = np.array([to_mpf(v, prec) for v in vals], dtype=object)
     # error estimate: working precision on the backward part; on the forward
     # part the gap at the junction (the backward orbit being exact there)
     # carried back down by 1/|G'| per step; unknown on the series part
@@ -711,8 +754,7 @@ def predict_profile(zeta, gammas, x0, sigma=0.0, digits=None, noise_on="x",
     if digits is None:
         w_exp = np.abs(np.asarray(xs, float) - phi[:cap + 1])
     else:
-        with mpmath.workdps(digits + 10):
-            w_exp = np.array([float(abs(a - b)) for a, b in zip(xs, phi[:cap + 1])])
+        w_exp = _abs_differences(xs, phi[:cap + 1], digits + 10)
     rho = local_rate(g)
     g_ss = float(gamma_ss(z))
     ok = np.nonzero((w_exp < rho[:cap + 1]) & (g[:cap + 1] > g_ss))[0]

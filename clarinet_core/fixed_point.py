@@ -11,12 +11,13 @@ from __future__ import annotations
 
 import math
 
+import gmpy2
 import mpmath
 import numpy as np
 
-from ._numeric import (as_result as _as_result, check_array, check_n_iter,
+from ._numeric import (MPFR, as_result as _as_result, check_array, check_n_iter,
                        check_positive, check_range, check_zeta, is_mp, log_abs,
-                       param_mpf, lossy_reed)
+                       param_mpf, param_mpfr, lossy_reed)
 from .model import F, G, gamma_ss   # gamma_ss(zeta, *, lam=1.0), re-exported
 
 __all__ = ["GAMMA_ST", "gamma_st", "gamma_ss", "fixed_point", "dG_fixed",
@@ -95,6 +96,9 @@ def fixed_point(gamma, zeta, *, lam=1.0):
     if is_mp(gamma, zeta):
         g, z = param_mpf(gamma), param_mpf(zeta)
         return z * (1 - g) * mpmath.sqrt(g) / 2
+    if isinstance(gamma, MPFR) or isinstance(zeta, MPFR):   # gmpy2: the context's precision
+        g, z = param_mpfr(gamma), param_mpfr(zeta)
+        return z * (1 - g) * gmpy2.sqrt(g) / 2
     g = np.asarray(gamma, float)
     return _as_result(np.asarray(zeta, float) * (1 - g) * np.sqrt(g) / 2)
 
@@ -159,6 +163,9 @@ def d2G_fixed(gamma, zeta, *, lam=1.0):
     if is_mp(gamma, zeta):
         g, z = param_mpf(gamma), param_mpf(zeta)
         return -8 * z * (3 * g + 1) / (2 * mpmath.sqrt(g) + (1 - 3 * g) * z) ** 3
+    if isinstance(gamma, MPFR) or isinstance(zeta, MPFR):   # gmpy2: the context's precision
+        g, z = param_mpfr(gamma), param_mpfr(zeta)
+        return -8 * z * (3 * g + 1) / (2 * gmpy2.sqrt(g) + (1 - 3 * g) * z) ** 3
     g = np.asarray(gamma, float)
     z = np.asarray(zeta, float)
     return _as_result(-8 * z * (3 * g + 1) / (2 * np.sqrt(g) + (1 - 3 * g) * z) ** 3)

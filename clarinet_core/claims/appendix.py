@@ -3,9 +3,10 @@ from __future__ import annotations
 
 import math
 
-import mpmath
+import gmpy2
 import numpy as np
 
+from .._numeric import digits_to_bits
 from ..envelope import log_B_erf, log_B_integral, log_B_simplified
 from ..fixed_point import d2G_fixed, dG_fixed, fixed_point, gamma_st
 from ..invariant import perturbation_taylor, perturbation_terms
@@ -71,23 +72,36 @@ def phi2_printed_vs_series(zeta=0.5, gamma=(0.15, 0.3, 0.5, 0.7, 0.9)):
 def eq16_vs_eq18(gamma=0.42, zeta=0.5, digits=40):
     """G''(x*) three ways: finite differences of G, Eq. (18), Eq. (16) at p = 0.
 
-    The finite difference is ``mpmath.diff`` of :func:`clarinet_core.G` at the
-    fixed point, at ``digits`` digits.  The printed second form of Eq. (16),
-    ``-8ζ(-3γ+3p-1)/(2√(γ-p) + ζ(3(p-γ)+1))³``, is evaluated at p = 0.
+    The finite difference of :func:`clarinet_core.G` at the fixed point is
+    the central one of ``mpmath.diff(f, x*, 2)`` at ``digits`` digits,
+    ``[G(x*-2h) - 2G(x*) + G(x*+2h)]/(2h)²`` with ``h = 2^-(prec+10)`` and the
+    steps and the sum at ``3(prec+20)`` bits (prec = the binary precision of
+    ``digits``), written out on gmpy2 numbers in a local context: no global
+    precision is changed (mpmath.diff sets mpmath's).  The printed second form
+    of Eq. (16), ``-8ζ(-3γ+3p-1)/(2√(γ-p) + ζ(3(p-γ)+1))³``, is evaluated at
+    p = 0.  ``gamma`` and ``zeta`` are taken as the binary doubles.
 
     Returns
     -------
     dict: ``finite_difference``, ``eq18``, ``eq16_p0`` (floats).
     """
-    with mpmath.workdps(digits):
-        z = mpmath.mpf(zeta)
-        g = mpmath.mpf(gamma)
+    prec = digits_to_bits(digits)
+    work = (prec + 2 * 10) * 3              # mpmath.diff's working precision, n = 2
+    with gmpy2.context(gmpy2.get_context(), precision=prec):
+        z = gmpy2.mpfr(float(zeta))         # exact, as mpmath.mpf(float)
+        g = gmpy2.mpfr(float(gamma))
         xs = fixed_point(g, z)
-        fd = mpmath.diff(lambda x: G(x, g, z), xs, 2)
         eq18 = d2G_fixed(g, z)
         p = 0
-        eq16 = -8 * z * (-3 * g + 3 * p - 1) / (2 * mpmath.sqrt(g - p) + z * (3 * (p - g) + 1)) ** 3
-        return dict(finite_difference=float(fd), eq18=float(eq18), eq16_p0=float(eq16))
+        eq16 = -8 * z * (-3 * g + 3 * p - 1) / (2 * gmpy2.sqrt(g - p) + z * (3 * (p - g) + 1)) ** 3
+    with gmpy2.context(gmpy2.get_context(), precision=work):
+        h = gmpy2.mul_2exp(gmpy2.mpfr(1), -prec - 10)
+        f = [G(xs + k * h, g, z) for k in (-2, 0, 2)]
+        d = f[0] - 2 * f[1] + f[2]
+        fd = d / (2 * h) ** 2
+    with gmpy2.context(gmpy2.get_context(), precision=prec):
+        fd = gmpy2.mpfr(fd)                 # diff's result, rounded to ``digits``
+    return dict(finite_difference=float(fd), eq18=float(eq18), eq16_p0=float(eq16))
 
 
 

@@ -16,10 +16,11 @@ from __future__ import annotations
 
 import math
 
-import mpmath
+import gmpy2
 import numpy as np
 
 import clarinet_core as cc
+from clarinet_core._numeric import digits_to_bits, to_mpf
 from clarinet_core import attacks as at
 from clarinet_core.sweep import cached
 from ._style import COLORS, new_figure
@@ -42,8 +43,8 @@ def _actual_envelope(zeta, g, x, digits):
     if digits is None:
         w = np.abs(np.asarray(x, float) - phi)
     else:
-        with mpmath.workdps(digits + 10):
-            w = np.array([float(abs(a - b)) for a, b in zip(x, phi)])
+        # each difference at digits + 10 digits, no global precision changed
+        w = at._abs_differences(x, phi, digits + 10)
     return w, info["log10_error"]
 
 
@@ -120,16 +121,18 @@ def attack_comparison(zeta=0.5, gamma_M=0.8, tau=300.0, x0=0.0, digits=200,
     N = int(n_iter or 6 * tau)
     n_reach = int(round(N_REACH_FACTOR * tau))
     params = dict(zeta=zeta, gamma_M=gamma_M, tau=tau, x0=x0, digits=digits,
-                  sigma=sigma, seed=seed, noise_on=noise_on, N=N, v=2)
+                  sigma=sigma, seed=seed, noise_on=noise_on, N=N, v=3)
 
     def compute():
         g_exp = at.exponential_attack(gamma_M, tau, N, digits=digits)
         if digits is None:
             g_lin = at.equivalent_ramp(gamma_M, n_reach, N)
         else:
-            with mpmath.workdps(digits + 10):
-                gm = mpmath.mpf(repr(float(gamma_M)))
-                g_lin = np.array([gm * min(n, n_reach) / n_reach for n in range(N + 1)],
+            # at digits + 10 digits in a local gmpy2 context, converted to
+            # mpmath exactly (no global precision changed)
+            with gmpy2.context(gmpy2.get_context(), precision=digits_to_bits(digits + 10)):
+                gm = gmpy2.mpfr(repr(float(gamma_M)))
+                g_lin = np.array([to_mpf(gm * min(n, n_reach) / n_reach) for n in range(N + 1)],
                                  dtype=object)
         return dict(params=params, n_reach=n_reach,
                     exponential=_one_case(zeta, g_exp, x0, digits, sigma, seed, noise_on),
