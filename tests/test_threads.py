@@ -4,6 +4,9 @@ Two threads running simulate(digits=200) and simulate(digits=20) used to
 leave mpmath.mp.dps at 20 or 200 and silently round some 200-digit results
 to 69 bits.  Concurrent calls must give bit-identical results to serial ones.
 """
+import ast
+import pathlib
+import textwrap
 from concurrent.futures import ThreadPoolExecutor
 
 import gmpy2
@@ -11,7 +14,10 @@ import mpmath
 import pytest
 
 import clarinet_core as cc
+from clarinet_core import attacks as at
 from clarinet_core import claims_losses
+from clarinet_core.claims import appendix
+from clarinet_core.figures import attacks_figs
 from clarinet_core import experiments as X
 from clarinet_core import losses as L
 
@@ -108,3 +114,175 @@ def test_lossy_calls_change_no_global_precision(call):
     before = (mpmath.mp.prec, gmpy2.get_context().precision)
     call()
     assert (mpmath.mp.prec, gmpy2.get_context().precision) == before
+
+
+# --------------------------------------------------------------------------
+# the realistic attacks (clarinet_core.attacks), their figures and the
+# appendix row C27: same rule.  Each public function converted from
+# mpmath.workdps runs at two precisions in two threads; every result must be
+# the serial one, bit for bit; and no call may ever set mpmath's precision.
+# --------------------------------------------------------------------------
+def _bits(values):
+    """A sequence of mpmath numbers / floats as comparable exact values
+    (mpf tuples, float hex: NaN compares equal to NaN)."""
+    out = []
+    for v in values:
+        if isinstance(v, mpmath.mpf):
+            out.append(v._mpf_)
+        elif v is None:
+            out.append(None)
+        else:
+            out.append(float(v).hex())
+    return out
+
+
+def _exponential(digits):
+    return _bits(at.exponential_attack(0.8, 30.0, 200, gamma0=0.1, digits=digits))
+
+
+def _raised_cosine(digits):
+    return _bits(at.raised_cosine_attack(0.7, 101, 200, gamma0=0.1, digits=digits))
+
+
+def _orbit(digits):
+    g = at.exponential_attack(0.8, 50.0, 300, digits=digits)
+    phi, info = at.invariant_orbit(0.5, g, digits)
+    return _bits(phi) + _bits(info["log10_error"]) + [info["junction_gap"]]
+
+
+def _prediction(digits):
+    g = at.exponential_attack(0.8, 50.0, 300, digits=digits)
+    p = at.predict_profile(0.5, g, 0.0, digits=digits, start="gamma_st")
+    return _bits(p.w_explicit) + _bits(p.log_w) + [p.N_lin, p.n_onset]
+
+
+def _eq16(digits):
+    return sorted(appendix.eq16_vs_eq18(digits=digits).items())
+
+
+def _comparison(digits):
+    d = attacks_figs.attack_comparison(tau=30.0, n_iter=200, digits=digits)
+    return [_bits(d[k][f]) for k in ("exponential", "ramp")
+            for f in ("x", "w", "log10_pred", "log10_pred_st")]
+
+
+ATTACK_CALLS = {
+    "exponential_attack": (_exponential, (80, 20)),
+    "raised_cosine_attack": (_raised_cosine, (80, 20)),
+    "invariant_orbit": (_orbit, (80, 20)),
+    "predict_profile": (_prediction, (80, 20)),
+    "eq16_vs_eq18": (_eq16, (40, 8)),            # C27; at 20 digits the floats equal 40's
+    "attack_comparison": (_comparison, (60, 15)),
+}
+
+
+@pytest.fixture
+def private_cache(tmp_path, monkeypatch):
+    """A fresh disk cache (attack_comparison computes, never reads old pickles)."""
+    monkeypatch.setenv("CLARINET_CACHE_DIR", str(tmp_path))
+
+
+@pytest.mark.parametrize("name", sorted(ATTACK_CALLS))
+def test_concurrent_attack_calls_equal_serial_ones(name, private_cache):
+    fn, (hi, lo) = ATTACK_CALLS[name]
+    digits = [hi, lo] * 3
+    serial = [fn(d) for d in digits]
+    assert serial[0] != serial[1]                 # the two precisions do differ
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        threaded = list(pool.map(fn, digits))
+    assert threaded == serial
+
+
+@pytest.fixture
+def global_precision_writes(monkeypatch):
+    """Records every assignment to mpmath's global precision (``mp.prec``,
+    ``mp.dps``: what ``mpmath.workdps`` does on entry and exit) during a test.
+    Private contexts (``mpmath.MPContext()``) are not recorded."""
+    writes = []
+    cls = type(mpmath.mp)
+    for attr in ("prec", "dps"):
+        prop = getattr(cls, attr)
+
+        def setter(ctx, n, _set=prop.fset, _attr=attr):
+            if ctx is mpmath.mp:
+                writes.append((_attr, n))
+            _set(ctx, n)
+        monkeypatch.setattr(cls, attr, property(prop.fget, setter))
+    return writes
+
+
+def test_the_precision_monitor_sees_workdps(global_precision_writes):
+    # the monitor of the next test must be able to fail
+    with mpmath.workdps(30):
+        pass
+    assert [a for a, _ in global_precision_writes] == ["dps", "prec"]
+
+
+@pytest.mark.parametrize("name", sorted(ATTACK_CALLS))
+def test_attack_calls_never_set_the_global_precision(name, private_cache,
+                                                     global_precision_writes):
+    fn, (hi, _) = ATTACK_CALLS[name]
+    before = (mpmath.mp.prec, gmpy2.get_context().precision)
+    fn(hi)
+    assert global_precision_writes == []
+    assert (mpmath.mp.prec, gmpy2.get_context().precision) == before
+
+
+# --------------------------------------------------------------------------
+# no module of clarinet_core changes mpmath's global precision (source scan)
+# --------------------------------------------------------------------------
+_PRECISION_MANAGERS = {"workdps", "workprec", "extradps", "extraprec"}
+
+
+def _is_global_context(node):
+    """``mpmath``, ``mp`` or ``mpmath.mp`` (the global context or the module)."""
+    if isinstance(node, ast.Name):
+        return node.id in ("mpmath", "mp")
+    return (isinstance(node, ast.Attribute) and node.attr == "mp"
+            and isinstance(node.value, ast.Name) and node.value.id == "mpmath")
+
+
+def global_precision_uses(source):
+    """Line numbers of ``mpmath.workdps``/``workprec``/``extradps``/``extraprec``
+    (also imported from mpmath) and of assignments ``mp.dps =``/``mp.prec =``
+    (``mpmath.mp``, augmented assignments included) in a module's source."""
+    hits = []
+    for node in ast.walk(ast.parse(source)):
+        if (isinstance(node, ast.Attribute) and node.attr in _PRECISION_MANAGERS
+                and _is_global_context(node.value)):
+            hits.append(node.lineno)
+        elif isinstance(node, ast.ImportFrom) and node.module == "mpmath":
+            hits += [node.lineno for a in node.names if a.name in _PRECISION_MANAGERS]
+        elif isinstance(node, (ast.Assign, ast.AugAssign, ast.AnnAssign)):
+            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+            for t in targets:
+                for e in (t.elts if isinstance(t, ast.Tuple) else [t]):
+                    if (isinstance(e, ast.Attribute) and e.attr in ("dps", "prec")
+                            and _is_global_context(e.value)):
+                        hits.append(node.lineno)
+    return sorted(hits)
+
+
+def test_the_scanner_detects_global_precision_changes():
+    sample = textwrap.dedent('''\
+        import mpmath
+        from mpmath import mp, workprec
+        with mpmath.workdps(50):
+            pass
+        mp.dps = 30
+        mpmath.mp.prec += 10
+        with mp.extraprec(5):
+            pass
+        ctx = mpmath.MPContext()
+        ctx.dps = 40                  # a private context: allowed
+        """mpmath.workdps(50) in a docstring: allowed"""
+        ''')
+    assert global_precision_uses(sample) == [2, 3, 5, 6, 7]
+
+
+def test_no_module_changes_the_global_precision():
+    root = pathlib.Path(cc.__file__).parent
+    found = {str(p.relative_to(root)): global_precision_uses(p.read_text(encoding="utf-8"))
+             for p in sorted(root.rglob("*.py"))}
+    assert len(found) > 20                        # the scan did read the package
+    assert {k: v for k, v in found.items() if v} == {}
