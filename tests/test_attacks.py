@@ -172,6 +172,32 @@ def test_invariant_orbit_is_an_orbit_at_high_precision():
     assert max(res) < 1e-55 and info["junction_gap"] < 1e-45
 
 
+def test_invariant_orbit_starts_at_an_exact_zero():
+    # γ_0 = 0: φ_0 = x*(0) = ζ(1 - 0)·√0/2 = 0 (Eq. phi0), an mpmath zero equal to 0,
+    # so |x_0 - φ_0| = 0 for x_0 = 0 (it was NaN: mpmath.mpf(gmpy2.mpfr(0)) kept
+    # gmpy2's zero tuple (0, 0, 1, 1), which mpmath does not take as zero)
+    g = at.exponential_attack(0.8, 50.0, 300, digits=40)
+    phi, _ = at.invariant_orbit(Z, g, digits=40)
+    assert phi[0] == 0 and phi[0]._mpf_ == mpmath.mpf(0)._mpf_
+    assert at.predict_profile(Z, g, 0.0, digits=40).w_explicit[0] == 0.0
+
+
+def test_high_precision_profiles_are_the_formulas_at_digits_plus_10():
+    # γ_n = γ_0 + (γ_M - γ_0)(1 - e^{-n/τ}) and the raised cosine
+    # γ_0 + (γ_M - γ_0)(1 - cos(π min(n, n_rise)/n_rise))/2, evaluated here by
+    # mpmath at 50 digits: the profiles with digits=40 are these numbers, bit for bit
+    e = at.exponential_attack(0.8, 37.0, 60, gamma0=0.1, digits=40)
+    c = at.raised_cosine_attack(0.7, 21, 60, gamma0=0.1, digits=40)
+    with mpmath.workdps(50):
+        a, b, t = mpmath.mpf("0.1"), mpmath.mpf("0.8"), mpmath.mpf("37.0")
+        ref_e = [a + (b - a) * -mpmath.expm1(-k / t) for k in range(61)]
+        b = mpmath.mpf("0.7")
+        ref_c = [a + (b - a) * (1 - mpmath.cospi(mpmath.mpf(min(k, 21)) / 21)) / 2
+                 for k in range(61)]
+    assert [v._mpf_ for v in e] == [v._mpf_ for v in ref_e]
+    assert [v._mpf_ for v in c] == [v._mpf_ for v in ref_c]
+
+
 def test_growth_along_exponential_attack_matches_simulation():
     # explicit iterations to γ_st, then the integral form: onset (|Δx| > 0.01)
     # of a 100-digit simulation predicted within 3 iterations

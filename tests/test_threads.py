@@ -15,6 +15,7 @@ import pytest
 
 import clarinet_core as cc
 from clarinet_core import attacks as at
+from clarinet_core._numeric import to_mpf
 from clarinet_core import claims_losses
 from clarinet_core.claims import appendix
 from clarinet_core.figures import attacks_figs
@@ -286,3 +287,16 @@ def test_no_module_changes_the_global_precision():
              for p in sorted(root.rglob("*.py"))}
     assert len(found) > 20                        # the scan did read the package
     assert {k: v for k, v in found.items() if v} == {}
+
+
+def test_fixed_point_and_eq18_on_gmpy2_numbers_equal_the_mpmath_ones():
+    # the gmpy2 path of fixed_point / d2G_fixed (used by C27 in a local context)
+    # does the mpmath path's correctly rounded operations: the same bits at 200 bits
+    with gmpy2.context(gmpy2.get_context(), precision=200):
+        g, z = gmpy2.mpfr("0.42"), gmpy2.mpfr("0.5")
+        ours = [cc.fixed_point(g, z), cc.d2G_fixed(g, z)]
+    with mpmath.workprec(200):
+        ref = [cc.fixed_point(mpmath.mpf("0.42"), mpmath.mpf("0.5")),
+               cc.d2G_fixed(mpmath.mpf("0.42"), mpmath.mpf("0.5"))]
+    assert all(isinstance(v, gmpy2.mpfr) for v in ours)
+    assert [to_mpf(v)._mpf_ for v in ours] == [v._mpf_ for v in ref]   # exact conversion
