@@ -17,7 +17,8 @@ from . import experiments as X
 from .claims._registry import DIFFERS, NOT_CHECKABLE, REPRODUCED, Claim, whole_claim
 
 __all__ = ["TOL_GAMMA", "claim_T01", "claim_T02", "claim_T03", "claim_T04",
-           "claim_T05", "claim_T06", "claim_T07", "CLAIM_FUNCTIONS", "all_claims"]
+           "claim_T05", "claim_T06", "claim_T07", "claim_T08", "worst_error",
+           "CLAIM_FUNCTIONS", "all_claims"]
 
 #: accepted difference of onset γ
 TOL_GAMMA = 0.005
@@ -90,8 +91,11 @@ def _effect_claim(cid, effect, what):
         lam = d["lam"][effect]
         note += (f". Effective λ = {lam['lambda']:.4f} from the first impedance peak "
                  f"(|Z_1|/Z_c = {lam['Z1']:.1f}); static threshold with that λ: "
-                 f"{d['gamma_st_lossy'][effect]:.4f}. Comparison with a lossy dynamic "
-                 "theory: pending (issue 11)")
+                 f"{d['gamma_st_lossy'][effect]:.4f}")
+        lossy = X.openwind_bore_lossy(**X.case("openwind_bore_lossy"))
+        if effect in lossy["effects"]:
+            note += (f"; the lossy map with that λ starts at γ = "
+                     f"{lossy['lossy'][effect]['map'][j]:.4f} (row T08)")
     return Claim(
         id=cid, section=_SECTION + ", clarinet-like bore",
         statement=(f"The article's lossless theory still gives the dynamic threshold within "
@@ -128,8 +132,60 @@ def claim_T07():
     return c
 
 
+def worst_error(errors, tol=TOL_GAMMA):
+    """The largest error in absolute value (signed) and its verdict.
+
+    ``errors``: openwind's onset minus an approximation's, one per ε.  The
+    verdict is REPRODUCED when every |error| <= ``tol``, DIFFERS otherwise,
+    NOT_CHECKABLE when an onset is missing (NaN).
+
+    Returns
+    -------
+    (worst, verdict)
+    """
+    errs = [float(e) for e in errors]
+    if not errs or not all(math.isfinite(e) for e in errs):
+        return math.nan, NOT_CHECKABLE
+    worst = max(errs, key=abs)
+    return worst, (REPRODUCED if abs(worst) <= tol else DIFFERS)
+
+
+@whole_claim("T08", _SECTION)
+def claim_T08():
+    """The lossy map and theory at the effective λ against openwind with losses."""
+    d = X.openwind_bore_lossy(**X.case("openwind_bore_lossy"))
+    e = "losses"
+    err, sh = d["error"][e], d["shift"][e]
+    worst, verdict = worst_error(err["lossy_map"])
+    eps = list(d["eps"])
+    j = eps.index(0.01)
+
+    def per_eps(a):
+        return ", ".join(f"{x:g}: {v:+.4f}" for x, v in zip(eps, a))
+
+    note = (f"λ = {d['lam'][e]:.4f}. openwind's onset minus: the lossy map "
+            f"({per_eps(err['lossy_map'])}), the lossless map "
+            f"({per_eps(err['lossless_map'])}), the lossy theory's γ_dt(λ) "
+            f"({per_eps(err['lossy_theory'])}), the lossless γ_dt "
+            f"({per_eps(err['lossless_theory'])}), the lossy predicted envelope "
+            f"reaching 0.1 ({per_eps(err['lossy_pred'])}). Shift from the lossless bore "
+            f"at ε = 0.01: openwind {sh['openwind'][j]:+.4f}, lossy map "
+            f"{sh['map'][j]:+.4f}, lossy theory γ_dt(λ) - γ_dt(1) {sh['theory'][j]:+.4f}. "
+            "The single λ of the first resonance is frequency-independent; openwind's "
+            "losses grow with frequency and shift the resonances (dispersion)")
+    return Claim(
+        id="T08", section=_SECTION + ", clarinet-like bore",
+        statement=("With the effective λ of the first impedance peak, the lossy map gives "
+                   f"openwind's onset with visco-thermal losses within {TOL_GAMMA} in γ "
+                   "at every ε of the chapter ("
+                   + ", ".join(f"{x:g}" for x in eps) + ")"),
+        article_value="", computed=round(worst, 4) if math.isfinite(worst) else worst,
+        verdict=verdict, tolerance=TOL_GAMMA, note=note,
+        details={"error": err, "shift": sh, "lam": d["lam"][e]})
+
+
 CLAIM_FUNCTIONS = (claim_T01, claim_T02, claim_T03, claim_T04, claim_T05,
-                   claim_T06, claim_T07)
+                   claim_T06, claim_T07, claim_T08)
 
 
 def all_claims():

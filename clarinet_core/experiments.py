@@ -71,7 +71,8 @@ __all__ = ["CASES", "case", "cached", "clear_cache", "precision_sigma",
            "lossy_sim06", "lossy_sim09", "lossy_gamma_dt", "lossy_static_diagram",
            "lossy_onset_table", "openwind_mesh", "openwind_map_reference",
            "openwind_convergence", "openwind_stiff_reed", "openwind_reed",
-           "openwind_bore_params", "openwind_bore", "W_MACRO"]
+           "openwind_bore_params", "openwind_bore", "openwind_lossy_map_reference",
+           "openwind_bore_lossy", "W_MACRO"]
 
 
 def _freeze(d):
@@ -132,6 +133,11 @@ CASES = _freeze({
     "openwind_bore": _freeze(dict(eps_values=(0.02, 0.01, 0.005),
                                   effects=("lossless", "losses", "radiation", "reed", "all"),
                                   zeta=0.5, gamma0=0.1, mesh="medium", gamma_end=0.8)),
+    # the lossy map and the lossy theory, with the effective λ of each bore
+    # (ledger row T08): the openwind runs of "openwind_bore"
+    "openwind_bore_lossy": _freeze(dict(eps_values=(0.02, 0.01, 0.005),
+                                        effects=("losses", "all"),
+                                        zeta=0.5, gamma0=0.1, mesh="medium", gamma_end=0.8)),
 })
 
 
@@ -926,3 +932,119 @@ def openwind_bore(eps_values=(0.02, 0.01, 0.005),
             "gamma_dt": np.array([r["gamma_dt"] for r in refs]),
             "onset_map": np.array([r["onset_signal"] for r in refs]),
             "refs": refs, "lam": lam, "gamma_st_lossy": g_st}
+
+
+def _envelope_onset(pg, pw, g_st):
+    """γ where the predicted envelope ``pw(pg)`` first exceeds W_MACRO above the
+    static threshold ``g_st``, interpolated in log|w|; NaN if never."""
+    k = np.nonzero((pw > W_MACRO) & (pg > g_st))[0]
+    if not (k.size and k[0] > 0):
+        return math.nan
+    i = k[0]
+    lw = np.log(pw[i - 1:i + 1])
+    f = (math.log(W_MACRO) - lw[0]) / (lw[1] - lw[0])
+    return float(pg[i - 1] + f * (pg[i] - pg[i - 1]))
+
+
+@cached
+def openwind_lossy_map_reference(zeta, eps, gamma0, gamma_end, lam, length=0.5,
+                                 temperature=25.0):
+    """:func:`openwind_map_reference` for the lossy map ``y_n = -λ x_{n-1}``.
+
+    The same signals and the same onset criterion (:func:`clarinet_core.timedomain.onset`,
+    ``|p| > P_ONSET`` after the start-up), with the round trip's reflection λ:
+    the map signal of :func:`clarinet_core.timedomain.map_signal` with
+    ``lam=λ`` (``p(t) = x(t) - λ x(t-τ)``), the lossy map from ``x_0 = 0``
+    with one sample per round trip (:func:`clarinet_core.simulate` with
+    ``lam=λ``, ``p_n = x_n - λ x_{n-1}``), and the lossy theory of the chapter
+    "Losses": the noiseless dynamic threshold
+    ``dynamic_threshold(ζ, ε, γ_0, lam=λ)`` (as the lossless ``gamma_dt``)
+    and the γ where ``predict_envelope(..., lam=λ)`` reaches W_MACRO above
+    ``gamma_st(ζ, lam=λ)``.  λ = 1 gives the onsets and predictions of
+    :func:`openwind_map_reference`.
+
+    Returns
+    -------
+    dict with ``signal`` (t, γ, x, p), ``onset_signal``, ``onset_map``,
+    ``gamma_dt``, ``pred`` (γ_n, |w̃_n|), ``onset_pred``, ``gamma_st`` (the
+    lossy map's static threshold), ``lam`` and ``tau``.
+    """
+    tau = _td.round_trip_time(length, temperature)
+    duration = (gamma_end - gamma0) / eps * tau
+    t, g, x, p = _td.map_signal(zeta, eps, gamma0, duration, tau, lam=lam)
+    onset_signal = _td.onset(t, p, g, tau)[1]
+    n = int(round((gamma_end - gamma0) / eps))
+    gm, xm = simulate(zeta, eps, gamma0, 0.0, n, lam=lam)
+    pm = xm - lam * np.concatenate([[0.0], xm[:-1]])
+    onset_map = _td.onset(np.arange(n + 1) * tau, pm, gm, tau)[1]
+    gamma_M = min(gamma_end, 1.0 - eps)
+    pred = predict_envelope(zeta, eps, gamma0, 0.0, gamma_M, lam=lam)
+    keep = pred.n <= pred.M
+    pg, pw = pred.gamma[keep], np.exp(pred.log_w[keep])
+    g_st = float(gamma_st(zeta, lam=lam))
+    return {"signal": (t, g, x, p), "onset_signal": onset_signal, "onset_map": onset_map,
+            "gamma_dt": float(dynamic_threshold(zeta, eps, gamma0, lam=lam)),
+            "pred": (pg, pw), "onset_pred": _envelope_onset(pg, pw, g_st),
+            "gamma_st": g_st, "lam": float(lam), "tau": tau}
+
+
+@cached
+def openwind_bore_lossy(eps_values=(0.02, 0.01, 0.005), effects=("losses", "all"),
+                        zeta=0.5, gamma0=0.1, mesh="medium", gamma_end=0.8):
+    """openwind's onsets with losses against the lossy map and the lossy theory
+    at the effective λ of :func:`openwind_bore` (ledger row T08).
+
+    For each effect with an effective λ (``effects`` among "losses",
+    "radiation", "all") and each ε: openwind's onset (the runs of
+    :func:`openwind_bore`), the lossy map's and the lossy theory's
+    (:func:`openwind_lossy_map_reference` at that λ), and the lossless ones
+    (:func:`openwind_map_reference`).
+
+    Returns
+    -------
+    dict with ``eps``, ``effects``, ``lam[effect]`` (float), ``refs[(effect, eps)]``,
+    arrays over ε: ``openwind[effect]``, ``openwind_lossless`` (openwind's
+    lossless bore), ``lossless`` (dict ``map``, ``map_x0``, ``gamma_dt``,
+    ``onset_pred``: the lossless map and theory), ``lossy[effect]`` (the same
+    keys at λ), ``error[effect]``: openwind's onset minus each approximation
+    (``lossless_map``, ``lossy_map``, ``lossless_theory`` = γ_dt(1),
+    ``lossy_theory`` = γ_dt(λ), ``lossless_pred``, ``lossy_pred``: the predicted
+    envelopes reaching W_MACRO), and ``shift[effect]``: the shift that λ
+    gives, ``openwind`` (onset minus openwind's lossless onset), ``map``
+    (lossy minus lossless map) and ``theory`` (γ_dt(λ) - γ_dt(1)).
+    """
+    bore = openwind_bore(eps_values=eps_values, zeta=zeta, gamma0=gamma0, mesh=mesh,
+                         gamma_end=gamma_end)
+    for e in effects:
+        if e not in bore["lam"]:
+            raise ValueError(f"effect = {e!r} must be one of {tuple(bore['lam'])} "
+                             "(the effects with an effective λ)")
+    def _arrays(refs):
+        return {"map": np.array([r["onset_signal"] for r in refs]),
+                "map_x0": np.array([r["onset_map"] for r in refs]),
+                "gamma_dt": np.array([r["gamma_dt"] for r in refs]),
+                "onset_pred": np.array([r["onset_pred"] for r in refs])}
+
+    lossless = _arrays(bore["refs"])
+    lam, refs, lossy, ow, error, shift = {}, {}, {}, {}, {}, {}
+    for e in effects:
+        lam[e] = float(bore["lam"][e]["lambda"])
+        rs = []
+        for eps in eps_values:
+            refs[(e, eps)] = r = openwind_lossy_map_reference(zeta, eps, gamma0, gamma_end,
+                                                              lam[e])
+            rs.append(r)
+        lossy[e] = _arrays(rs)
+        ow[e] = np.array(bore["onset"][e], float)
+        error[e] = {"lossless_map": ow[e] - lossless["map"],
+                    "lossy_map": ow[e] - lossy[e]["map"],
+                    "lossless_theory": ow[e] - lossless["gamma_dt"],
+                    "lossy_theory": ow[e] - lossy[e]["gamma_dt"],
+                    "lossless_pred": ow[e] - lossless["onset_pred"],
+                    "lossy_pred": ow[e] - lossy[e]["onset_pred"]}
+        shift[e] = {"openwind": ow[e] - np.array(bore["onset"]["lossless"], float),
+                    "map": lossy[e]["map"] - lossless["map"],
+                    "theory": lossy[e]["gamma_dt"] - lossless["gamma_dt"]}
+    return {"eps": eps_values, "effects": effects, "lam": lam, "refs": refs,
+            "openwind": ow, "openwind_lossless": np.array(bore["onset"]["lossless"], float),
+            "lossless": lossless, "lossy": lossy, "error": error, "shift": shift}

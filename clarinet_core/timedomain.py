@@ -54,7 +54,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._numeric import check_positive, check_range, check_zeta
+from ._numeric import check_lam, check_positive, check_range, check_zeta
 from .envelope import W_MACRO
 
 __all__ = ["OPENWIND_VERSION", "P_ONSET", "QUASI_STATIC_REED", "CLARINET_REED",
@@ -525,7 +525,8 @@ def deviation(x, gamma, zeta, eps):
     return np.asarray(x, float) - invariant_reference(gamma, zeta, eps)
 
 
-def map_signal(zeta, eps, gamma0, duration, tau, n_phase=SAMPLES_PER_ROUND_TRIP):
+def map_signal(zeta, eps, gamma0, duration, tau, n_phase=SAMPLES_PER_ROUND_TRIP, *,
+               lam=1.0):
     """The signal the time-domain model converges to in the article's limit.
 
     Lossless cylinder, perfectly open end, quasi-static reed: every phase
@@ -533,6 +534,10 @@ def map_signal(zeta, eps, gamma0, duration, tau, n_phase=SAMPLES_PER_ROUND_TRIP)
     γ(s+nτ))``, from the bore at rest (``x = 0`` for ``t < 0``), and
     ``p(t) = x(t) - x(t - τ)`` (Eq. 3 with ``y(t) = -x(t-τ)``).  Phase ``s``
     is the article's map with ``x_0 = 0`` and ``γ_0 → γ_0 - ε + ε s/τ``.
+
+    With ``lam`` = λ < 1 it is the signal of the lossy map (chapter "Losses",
+    :mod:`clarinet_core.losses`): the round trip returns ``y(t) = -λ x(t-τ)``,
+    every phase follows ``G(·, γ, ζ, lam=λ)`` and ``p(t) = x(t) - λ x(t-τ)``.
 
     Parameters
     ----------
@@ -543,12 +548,16 @@ def map_signal(zeta, eps, gamma0, duration, tau, n_phase=SAMPLES_PER_ROUND_TRIP)
     n_phase : int
         Samples per round trip.
 
+    lam : float
+        Round-trip reflection λ in (0, 1] (1: lossless, the article's map).
+
     Returns
     -------
     t, gamma, x, p : ndarrays on the uniform grid ``t = j τ / n_phase``
     """
     from .model import G
     check_zeta(zeta)
+    check_lam(lam)
     check_positive("eps", eps)
     check_positive("duration", duration)
     check_positive("tau", tau)
@@ -557,11 +566,11 @@ def map_signal(zeta, eps, gamma0, duration, tau, n_phase=SAMPLES_PER_ROUND_TRIP)
     xs = np.empty((n_rt, n_phase))
     prev = np.zeros(n_phase)
     for n in range(n_rt):
-        prev = G(prev, gamma0 + eps * (n + s), zeta)
+        prev = G(prev, gamma0 + eps * (n + s), zeta, lam=lam)
         xs[n] = prev
     x = xs.ravel()
     t = (np.arange(x.size) / n_phase) * tau
-    p = x - np.concatenate([np.zeros(n_phase), x[:-n_phase]])
+    p = x - lam * np.concatenate([np.zeros(n_phase), x[:-n_phase]])
     keep = t <= duration
     gamma = gamma0 + eps * t / tau
     return t[keep], gamma[keep], x[keep], p[keep]
