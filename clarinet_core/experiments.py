@@ -1011,7 +1011,9 @@ def openwind_bore_lossy(eps_values=(0.02, 0.01, 0.005), effects=("losses", "all"
     ``lossy_theory`` = γ_dt(λ), ``lossless_pred``, ``lossy_pred``: the predicted
     envelopes reaching W_MACRO), and ``shift[effect]``: the shift that λ
     gives, ``openwind`` (onset minus openwind's lossless onset), ``map``
-    (lossy minus lossless map) and ``theory`` (γ_dt(λ) - γ_dt(1)).
+    (lossy minus lossless map) and ``theory`` (γ_dt(λ) - γ_dt(1)), and
+    ``explained[effect]``: the part of the lossless map's error that the lossy
+    map removes, ``1 - |error lossy_map| / |error lossless_map|``.
     """
     bore = openwind_bore(eps_values=eps_values, zeta=zeta, gamma0=gamma0, mesh=mesh,
                          gamma_end=gamma_end)
@@ -1026,7 +1028,7 @@ def openwind_bore_lossy(eps_values=(0.02, 0.01, 0.005), effects=("losses", "all"
                 "onset_pred": np.array([r["onset_pred"] for r in refs])}
 
     lossless = _arrays(bore["refs"])
-    lam, refs, lossy, ow, error, shift = {}, {}, {}, {}, {}, {}
+    lam, refs, lossy, ow, error, shift, explained = {}, {}, {}, {}, {}, {}, {}
     for e in effects:
         lam[e] = float(bore["lam"][e]["lambda"])
         rs = []
@@ -1045,6 +1047,8 @@ def openwind_bore_lossy(eps_values=(0.02, 0.01, 0.005), effects=("losses", "all"
         shift[e] = {"openwind": ow[e] - np.array(bore["onset"]["lossless"], float),
                     "map": lossy[e]["map"] - lossless["map"],
                     "theory": lossy[e]["gamma_dt"] - lossless["gamma_dt"]}
+        explained[e] = 1.0 - np.abs(error[e]["lossy_map"]) / np.abs(error[e]["lossless_map"])
     return {"eps": eps_values, "effects": effects, "lam": lam, "refs": refs,
             "openwind": ow, "openwind_lossless": np.array(bore["onset"]["lossless"], float),
-            "lossless": lossless, "lossy": lossy, "error": error, "shift": shift}
+            "lossless": lossless, "lossy": lossy, "error": error, "shift": shift,
+            "explained": explained}

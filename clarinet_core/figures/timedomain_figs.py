@@ -8,7 +8,9 @@ cached on disk by :func:`clarinet_core.timedomain.run`):
   by step, against the map and the article's prediction;
 * :func:`reed_data` — the onset against the reed's resonance and Q;
 * :func:`bore_data` — a clarinet-like bore, one effect switched on at a time
-  (losses, radiation, reed dynamics) and all together, for several ε.
+  (losses, radiation, reed dynamics) and all together, for several ε;
+* :func:`bore_lossy_data` — the runs with losses against the lossy map and
+  the lossy theory at the effective λ.
 
 Plot functions ``plot_*(data, ..., ax=None)`` return ``(fig, ax)``;
 :func:`fig_explorer` returns a Figure for :func:`clarinet_core.explorer.explorer`.
@@ -18,6 +20,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from matplotlib.ticker import NullFormatter
 
 import clarinet_core as cc
 from clarinet_core import experiments as X
@@ -28,6 +31,7 @@ __all__ = ["ZETA", "GAMMA0", "CONVERGENCE_EPS", "CONVERGENCE_MESHES",
            "CONVERGENCE_GAMMA_END", "WORK_MESH", "REED_MESH", "REED_FREQS", "REED_QS",
            "BORE_EPS", "BORE_EFFECTS", "BORE_GAMMA_END", "map_reference",
            "convergence_data", "stiff_reed_data", "reed_data", "bore_data", "bore_params",
+           "bore_lossy_data", "plot_bore_lossy",
            "plot_convergence_envelopes", "plot_onset_vs_mesh", "plot_reed",
            "plot_bore_thresholds", "plot_bore_envelopes", "plot_attack",
            "fig_explorer"]
@@ -82,6 +86,8 @@ reed_data = X.openwind_reed
 bore_params = X.openwind_bore_params
 #: clarinet-like bore, one effect at a time
 bore_data = X.openwind_bore
+#: the runs with losses against the lossy map and theory at the effective λ
+bore_lossy_data = X.openwind_bore_lossy
 
 
 # --------------------------------------------------------------------------
@@ -176,6 +182,39 @@ def plot_bore_thresholds(data, ax=None):
     ax.set_xlabel("ε (per round trip)")
     ax.set_ylabel("onset γ (|p| > 0.2)")
     ax.legend(fontsize=8)
+    return fig, ax
+
+
+def plot_bore_lossy(data, effect="losses", ax=None):
+    """Onset γ against ε: openwind with ``effect`` (losses) and without, the
+    lossless and the lossy map (same criterion), and the lossless and lossy
+    theories (γ_dt, noiseless) at the effective λ of :func:`bore_lossy_data`."""
+    fig, ax = _ax(ax)
+    eps = np.array(data["eps"])
+    c = _EFFECT_COLORS[effect]
+    lam = data["lam"][effect]
+    ax.semilogx(eps, data["openwind_lossless"], "o-", color="k",
+                label=_EFFECT_LABELS["lossless"])
+    ax.semilogx(eps, data["lossless"]["map"], "k--", lw=1, label="map, λ = 1")
+    ax.semilogx(eps, data["lossless"]["gamma_dt"], "k:", lw=1.2,
+                label="theory $\\gamma_{dt}$, λ = 1")
+    ax.semilogx(eps, data["openwind"][effect], "o-", color=c, label=_EFFECT_LABELS[effect])
+    ax.semilogx(eps, data["lossy"][effect]["map"], "s--", color=c, lw=1, mfc="none",
+                label=f"lossy map, λ = {lam:.4f}")
+    ax.semilogx(eps, data["lossy"][effect]["gamma_dt"], "^:", color=c, lw=1.2, mfc="none",
+                label=f"lossy theory $\\gamma_{{dt}}$, λ = {lam:.4f}")
+    ax.set_xlabel("ε (per round trip)")
+    ax.set_xticks(eps)
+    ax.set_xticklabels([f"{e:g}" for e in eps])
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_ylabel("onset γ (|p| > 0.2) or $\\gamma_{dt}$")
+    ax.legend(fontsize=8, ncol=2, loc="lower center")
+    lo = np.nanmin([np.nanmin(data["lossless"]["gamma_dt"]),
+                    np.nanmin(data["lossy"][effect]["gamma_dt"])])
+    hi = np.nanmax([np.nanmax(data["openwind"][effect]),
+                    np.nanmax(data["lossy"][effect]["map"])])
+    if math.isfinite(lo) and math.isfinite(hi):
+        ax.set_ylim(lo - 0.6 * (hi - lo), hi + 0.1 * (hi - lo))
     return fig, ax
 
 
