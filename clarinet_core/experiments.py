@@ -1015,12 +1015,13 @@ def openwind_bore_lossy(eps_values=(0.02, 0.01, 0.005), effects=("losses", "all"
     ``explained[effect]``: the part of the lossless map's error that the lossy
     map removes, ``1 - |error lossy_map| / |error lossless_map|``.
     """
+    with_lambda = ("losses", "radiation", "all")      # the keys of openwind_bore's "lam"
+    for e in effects:
+        if e not in with_lambda:
+            raise ValueError(f"effects: {e!r} must be one of {with_lambda} "
+                             "(the effects with an effective λ)")
     bore = openwind_bore(eps_values=eps_values, zeta=zeta, gamma0=gamma0, mesh=mesh,
                          gamma_end=gamma_end)
-    for e in effects:
-        if e not in bore["lam"]:
-            raise ValueError(f"effect = {e!r} must be one of {tuple(bore['lam'])} "
-                             "(the effects with an effective λ)")
     def _arrays(refs):
         return {"map": np.array([r["onset_signal"] for r in refs]),
                 "map_x0": np.array([r["onset_map"] for r in refs]),

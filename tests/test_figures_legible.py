@@ -123,6 +123,8 @@ def _direct_plots():
         "timedomain_figs.plot_bore_thresholds": lambda: T.plot_bore_thresholds(_small_bore())[0],
         "timedomain_figs.plot_bore_envelopes": lambda: T.plot_bore_envelopes(
             _small_bore(), 0.02)[0],
+        "timedomain_figs.plot_bore_lossy": lambda: T.plot_bore_lossy(T.bore_lossy_data(
+            eps_values=(0.02,), effects=("losses",), mesh="coarse"))[0],
         "timedomain_figs.plot_attack": lambda: T.plot_attack(
             _small_timedomain()["runs"][(0.02, "coarse")], _small_timedomain()["maps"][0.02])[0],
     }

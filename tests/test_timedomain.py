@@ -188,3 +188,140 @@ def test_bore_params_names_a_bad_effect():
     with pytest.raises(ValueError, match="effect"):
         F.bore_params("reverb", 0.01)
     assert F.bore_params("all", 0.01).losses == "diffrepr"
+
+
+# --------------------------------------------------------------------------
+# the lossy map and theory at the effective λ (ledger row T08)
+# --------------------------------------------------------------------------
+def test_lossy_map_signal_at_lambda_one_is_the_lossless_one():
+    # λ = 1: y = -x(t-τ), the article's map (same arrays, bit for bit)
+    a = td.map_signal(0.5, 0.01, 0.1, 20.0, 1.0, n_phase=8)
+    b = td.map_signal(0.5, 0.01, 0.1, 20.0, 1.0, n_phase=8, lam=1.0)
+    for u, v in zip(a, b):
+        np.testing.assert_array_equal(u, v)
+
+
+def test_lossy_map_signal_phase_is_the_lossy_map():
+    # phase s follows simulate(lam=λ) from x0 = 0 with γ0 -> γ0 - ε + ε s/τ, and
+    # p = x + y with y_n = -λ x_{n-1} (chapter "Losses", Eq. eq-rs-lossy-p)
+    zeta, eps, g0, tau, n_phase, lam = 0.5, 0.01, 0.1, 1.0, 8, 0.9
+    t, g, x, p = td.map_signal(zeta, eps, g0, 20.0, tau, n_phase=n_phase, lam=lam)
+    i, n = 3, 15
+    _, xs = cc.simulate(zeta, eps, g0 - eps + eps * i / n_phase, 0.0, n + 1, lam=lam)
+    assert x[n * n_phase + i] == pytest.approx(xs[n + 1], abs=1e-13)
+    assert p[n * n_phase + i] == pytest.approx(xs[n + 1] - lam * xs[n], abs=1e-13)
+
+
+def test_map_signal_names_a_bad_lambda():
+    with pytest.raises(ValueError, match="lam"):
+        td.map_signal(0.5, 0.01, 0.1, 20.0, 1.0, lam=1.2)
+
+
+def test_lossy_reference_at_lambda_one_is_the_lossless_reference():
+    from clarinet_core import experiments as X
+    a = X.openwind_map_reference(0.5, 0.02, 0.1, 0.8)
+    b = X.openwind_lossy_map_reference(0.5, 0.02, 0.1, 0.8, 1.0)
+    for k in ("onset_signal", "onset_map", "gamma_dt", "onset_pred"):
+        assert b[k] == a[k], k
+    assert b["gamma_st"] == pytest.approx(1 / 3, abs=1e-14)
+
+
+def _first_crossing(gm, pm, level, n_skip):
+    # independent of td.onset: loop over the iterations, linear interpolation in |p|
+    for n in range(max(n_skip, 1), len(pm)):
+        if abs(pm[n]) > level:
+            f = (level - abs(pm[n - 1])) / (abs(pm[n]) - abs(pm[n - 1]))
+            return gm[n - 1] + f * (gm[n] - gm[n - 1])
+    return math.nan
+
+
+def test_lossy_reference_is_a_direct_lossy_simulation_at_the_effective_lambda():
+    from clarinet_core import experiments as X
+    zeta, eps, g0, g_end = 0.5, 0.02, 0.1, 0.8
+    lam = td.effective_lambda(losses="diffrepr")["lambda"]      # Eq. eq-rs-lambda
+    ref = X.openwind_lossy_map_reference(zeta, eps, g0, g_end, lam)
+    n = int(round((g_end - g0) / eps))
+    gm, xm = cc.simulate(zeta, eps, g0, 0.0, n, lam=lam)
+    pm = [xm[0]] + [xm[k] - lam * xm[k - 1] for k in range(1, n + 1)]
+    expected = _first_crossing(gm, pm, td.P_ONSET, int(math.ceil(td.T_SKIP_ROUND_TRIPS)))
+    assert math.isfinite(expected)
+    assert ref["onset_map"] == pytest.approx(expected, abs=1e-12)
+    assert ref["gamma_dt"] == float(cc.dynamic_threshold(zeta, eps, g0, lam=lam))
+    assert ref["gamma_st"] == pytest.approx(float(cc.gamma_st(zeta, lam=lam)), abs=1e-15)
+
+
+def test_losses_delay_the_lossy_map_onset():
+    # λ < 1 raises the static threshold (chapter "Losses", Eq. L3), and the onset with it
+    from clarinet_core import experiments as X
+    a = X.openwind_lossy_map_reference(0.5, 0.02, 0.1, 0.8, 1.0)
+    b = X.openwind_lossy_map_reference(0.5, 0.02, 0.1, 0.8, 0.95)
+    assert b["onset_signal"] > a["onset_signal"] + 0.02
+    assert b["gamma_dt"] > a["gamma_dt"] + 0.02
+
+
+def test_bore_lossy_errors_are_onset_differences():
+    from clarinet_core import experiments as X
+    kw = dict(eps_values=(0.02,), mesh="coarse")
+    d = X.openwind_bore_lossy(effects=("losses",), **kw)
+    bore = X.openwind_bore(**kw)
+    lam = bore["lam"]["losses"]["lambda"]
+    ref = X.openwind_lossy_map_reference(0.5, 0.02, 0.1, 0.8, lam)
+    ow = bore["onset"]["losses"][0]
+    assert d["lam"]["losses"] == lam
+    assert d["error"]["losses"]["lossy_map"][0] == ow - ref["onset_signal"]
+    assert d["error"]["losses"]["lossy_theory"][0] == ow - ref["gamma_dt"]
+    assert d["error"]["losses"]["lossless_map"][0] == ow - bore["onset_map"][0]
+    assert d["shift"]["losses"]["openwind"][0] == ow - bore["onset"]["lossless"][0]
+
+
+def test_bore_lossy_names_a_bad_effect():
+    from clarinet_core import experiments as X
+    with pytest.raises(ValueError, match="effects"):
+        X.openwind_bore_lossy(effects=("reed",))
+
+
+def test_bore_lossy_plot_returns_fig_and_ax():
+    import matplotlib.pyplot as plt
+    from clarinet_core.figures import timedomain_figs as F
+    data = F.bore_lossy_data(eps_values=(0.02,), effects=("losses",), mesh="coarse")
+    fig, ax = F.plot_bore_lossy(data)
+    assert ax.figure is fig and len(ax.get_lines()) == 6
+    plt.close(fig)
+
+
+# --------------------------------------------------------------------------
+# ledger row T08: its verdict is computed
+# --------------------------------------------------------------------------
+@pytest.mark.parametrize("errors, worst, verdict", [
+    ([0.001, -0.004, 0.002], -0.004, "reproduced"),
+    ([0.001, -0.006, 0.002], -0.006, "differs"),
+    ([0.001, math.nan], math.nan, "not checkable"),
+])
+def test_worst_error_verdict(errors, worst, verdict):
+    from clarinet_core import claims_timedomain as CT
+    from clarinet_core.claims._registry import DIFFERS, NOT_CHECKABLE, REPRODUCED
+    w, v = CT.worst_error(errors)
+    assert v == {"reproduced": REPRODUCED, "differs": DIFFERS,
+                 "not checkable": NOT_CHECKABLE}[verdict]
+    assert (math.isnan(w) and math.isnan(worst)) or w == worst
+
+
+def _synthetic_lossy(err):
+    a = np.array([0.7, 0.7, 0.7])
+    return {"eps": (0.02, 0.01, 0.005), "lam": {"losses": 0.95},
+            "error": {"losses": {k: np.array(err) for k in (
+                "lossy_map", "lossless_map", "lossy_theory", "lossless_theory",
+                "lossy_pred", "lossless_pred")}},
+            "shift": {"losses": {"openwind": a, "map": a, "theory": a}}}
+
+
+@pytest.mark.parametrize("err, ok", [([0.001, -0.002, 0.003], True),
+                                     ([0.001, -0.02, 0.003], False)])
+def test_T08_verdict_follows_the_lossy_map_error(monkeypatch, err, ok):
+    from clarinet_core import claims_timedomain as CT
+    from clarinet_core import experiments as X
+    from clarinet_core.claims._registry import DIFFERS, REPRODUCED
+    monkeypatch.setattr(X, "openwind_bore_lossy", lambda **kw: _synthetic_lossy(err))
+    c = CT.claim_T08()
+    assert c.verdict == (REPRODUCED if ok else DIFFERS)
+    assert c.computed == max(err, key=abs)
