@@ -34,7 +34,9 @@ Beyond the article, the same way: the chapter on losses (``lossy_*``:
 :func:`lossy_gamma_dt`, :func:`lossy_static_diagram`, :func:`lossy_onset_table`)
 and the chapter on openwind (``openwind_*``: :func:`openwind_map_reference`,
 :func:`openwind_convergence`, :func:`openwind_stiff_reed`,
-:func:`openwind_reed`, :func:`openwind_bore`; each openwind run is also
+:func:`openwind_reed`, :func:`openwind_bore`, and the lossy map and theory
+against openwind's runs with losses, :func:`openwind_lossy_map_reference`,
+:func:`openwind_bore_lossy`; each openwind run is also
 cached on disk by :func:`clarinet_core.timedomain.run`).  Their figure and
 ledger modules (:mod:`clarinet_core.figures.losses_figs`,
 :mod:`clarinet_core.figures.timedomain_figs`,

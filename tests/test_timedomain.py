@@ -325,3 +325,16 @@ def test_T08_verdict_follows_the_lossy_map_error(monkeypatch, err, ok):
     c = CT.claim_T08()
     assert c.verdict == (REPRODUCED if ok else DIFFERS)
     assert c.computed == max(err, key=abs)
+
+
+def test_bore_lossy_case_uses_the_bore_study_runs():
+    # the comparison reads openwind_bore's runs: same ε, ζ, γ0, mesh and ramp end
+    import inspect
+    from clarinet_core import experiments as X
+    case, bore = X.CASES["openwind_bore_lossy"], X.CASES["openwind_bore"]
+    defaults = {k: p.default for k, p in
+                inspect.signature(X.openwind_bore_lossy).parameters.items()}
+    assert {k: defaults[k] for k in case} == dict(case)
+    for k in ("eps_values", "zeta", "gamma0", "mesh", "gamma_end"):
+        assert case[k] == bore[k], k
+    assert set(case["effects"]) <= set(bore["effects"])
