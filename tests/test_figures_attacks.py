@@ -73,3 +73,11 @@ def test_atlas_small_serial_then_cached():
     fig, ax = atl.plot_atlas(a)
     fig2, ax2 = atl.plot_atlas_slices(a, rows=[0])
     assert len(ax2.get_lines()) >= 2
+
+
+@pytest.mark.parametrize("case", af.BENCHMARK_CASES, ids=lambda c: c[0])
+def test_benchmark_cases_render(case):
+    # make benchmark times the explorer's start: it must draw as the chapter does
+    name, func, kwargs, kind = case
+    assert kind in ("analytic", "simulation")
+    assert isinstance(func(**kwargs), matplotlib.figure.Figure)

@@ -338,3 +338,17 @@ def test_bore_lossy_case_uses_the_bore_study_runs():
     for k in ("eps_values", "zeta", "gamma0", "mesh", "gamma_end"):
         assert case[k] == bore[k], k
     assert set(case["effects"]) <= set(bore["effects"])
+
+
+def test_benchmark_cases_render(tmp_path, monkeypatch):
+    # make benchmark times the explorer's start; drawn here on the coarse mesh
+    # (same code path, a cheap openwind run)
+    import matplotlib
+    import matplotlib.pyplot as plt
+    from clarinet_core.figures import timedomain_figs as F
+    monkeypatch.setenv("CLARINET_CACHE_DIR", str(tmp_path))
+    [(name, func, kwargs, kind)] = F.BENCHMARK_CASES
+    assert kind == "simulation" and kwargs["mesh"] in ("coarse", "default", "medium", "fine")
+    fig = func(**{**kwargs, "mesh": "coarse", "eps": 0.02})
+    assert isinstance(fig, matplotlib.figure.Figure)
+    plt.close(fig)

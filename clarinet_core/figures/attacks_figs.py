@@ -27,7 +27,7 @@ from ._style import COLORS, new_figure
 
 __all__ = ["profiles_data", "plot_profiles", "attack_comparison", "plot_attack_comparison", "threshold_vs_tau",
            "plot_threshold_vs_tau", "fig_attack_explorer", "prediction_errors",
-           "N_REACH_FACTOR", "CLOSING_CASE", "closing_numbers"]
+           "N_REACH_FACTOR", "CLOSING_CASE", "closing_numbers", "BENCHMARK_CASES"]
 
 LN10 = math.log(10.0)
 #: the comparison ramp reaches γ_M at n = N_REACH_FACTOR τ (95 % of the rise of
@@ -356,3 +356,10 @@ def closing_numbers(digits=(200, 12)):
     def compute():
         return {d: _tau_point(c["tau"], c["zeta"], c["gamma_M"], c["x0"], d) for d in digits}
     return cached("closing_numbers", params, compute)[0]
+
+
+#: the chapter's explorer at its start (``make benchmark``)
+BENCHMARK_CASES = [
+    ("Realistic attacks: explorer default (τ = 300)", fig_attack_explorer,
+     {"tau": 300.0, "gamma_M": 0.8, "zeta": 0.5, "sigma": 1e-6}, "simulation"),
+]

@@ -34,7 +34,7 @@ __all__ = ["ZETA", "GAMMA0", "CONVERGENCE_EPS", "CONVERGENCE_MESHES",
            "bore_lossy_data", "plot_bore_lossy",
            "plot_convergence_envelopes", "plot_onset_vs_mesh", "plot_reed",
            "plot_bore_thresholds", "plot_bore_envelopes", "plot_attack",
-           "fig_explorer"]
+           "fig_explorer", "BENCHMARK_CASES"]
 
 # the parameters of the studies: the named cases of clarinet_core.experiments
 _CONV, _REED, _BORE = (X.CASES[k] for k in ("openwind_convergence", "openwind_reed",
@@ -292,3 +292,12 @@ def fig_explorer(eps=0.01, zeta=ZETA, mesh="fine", losses=False,
     a1.legend(fontsize=8, loc="lower left")
     plot_attack(r, ref, ax=a2)
     return fig
+
+
+#: the chapter's explorer at its start (``make benchmark``; the openwind runs
+#: come from their disk cache once computed, the map reference from experiments)
+BENCHMARK_CASES = [
+    ("openwind: explorer default (ε = 0.01, medium mesh)", fig_explorer,
+     {"eps": 0.01, "zeta": 0.5, "mesh": "medium", "losses": False, "radiation": False,
+      "reed": False}, "simulation"),
+]
