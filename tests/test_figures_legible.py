@@ -201,3 +201,47 @@ def test_figure_is_legible(name, func):
         assert raw_underscores(fig) == []
     finally:
         plt.close(fig)
+
+
+def test_book_png_is_hidpi_palette_with_css_size():
+    # 2 device px per CSS px, 256-colour palette, CSS size = pixels / 2
+    import io
+
+    from PIL import Image
+
+    from clarinet_core.figures import book_png
+    fig, ax = new_figure(width=6.8, height=3.0)
+    ax.plot([0, 1], [0, 1])
+    png, md = book_png(fig)
+    im = Image.open(io.BytesIO(png))
+    assert im.mode == "P" and im.size == (2 * md["width"], 2 * md["height"])
+    assert md["width"] == pytest.approx(PX_PER_INCH * displayed_width_in(fig), abs=1)
+    plt.close(fig)
+
+
+def test_book_png_rejects_bad_scale():
+    from clarinet_core.figures import book_png
+    fig, _ = new_figure()
+    with pytest.raises(ValueError, match="scale"):
+        book_png(fig, scale=0)
+    with pytest.raises(ValueError, match="colors"):
+        book_png(fig, colors=1000)
+    plt.close(fig)
+
+
+def test_use_book_figures_installs_png_formatter():
+    from matplotlib.figure import Figure
+
+    from clarinet_core.figures import book_png, use_book_figures
+
+    class _Formatter:
+        def for_type(self, cls, func):
+            self.registered = (cls, func)
+
+    class _Shell:
+        class display_formatter:  # noqa: N801 (IPython's attribute name)
+            formatters = {"image/png": _Formatter()}
+
+    shell = _Shell()
+    assert use_book_figures(shell) is True
+    assert shell.display_formatter.formatters["image/png"].registered == (Figure, book_png)

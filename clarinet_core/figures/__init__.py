@@ -25,7 +25,8 @@ Modules, by what they show (the article's labels in each docstring):
   after an interruption vs ε;
 * :mod:`.series` — perturbation terms (Fig. icterms), term sizes.
 """
-from ._style import COLORS, axes_for, make_figure, new_figure  # noqa: F401
+from ._style import (COLORS, axes_for, book_png, make_figure, new_figure,  # noqa: F401
+                     use_book_figures)
 
 MODULES = ("static", "envelopes", "noise", "prediction", "interruption", "series")
 #: modules of the chapters beyond the article that have explorers (benchmarked too)

@@ -22,6 +22,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 __all__ = ["COLORS", "new_figure", "axes_for", "make_figure", "illegible_texts",
+           "displayed_width_in", "book_png", "use_book_figures",
            "MAX_WIDTH_IN", "MIN_TEXT_PT", "PX_PER_INCH"]
 
 #: CSS pixels per figure inch in the book: the inline backend and the
@@ -143,6 +144,77 @@ def illegible_texts(fig, min_pt=MIN_TEXT_PT, max_width_in=COLUMN_PX / PX_PER_INC
         if size < min_pt - 1e-9:
             small.append((t.get_text(), round(size, 2)))
     return small
+
+
+#: device pixels per CSS pixel of the book's static figures (hi-dpi)
+HIDPI = 2
+#: palette of the static figures' PNG (no dithering: lines and text stay
+#: sharp; about a third of the bytes of a full-colour PNG)
+PNG_COLORS = 256
+
+
+def book_png(fig, scale=HIDPI, colors=PNG_COLORS):
+    """A figure as the book shows it: PNG of its tight bounding box (padding
+    :data:`PAD_IN`) at ``scale`` device pixels per CSS pixel, reduced to a
+    palette of ``colors`` colours, with the CSS size in the metadata.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    scale : int
+        Device pixels per CSS pixel (2: sharp on hi-dpi screens).
+    colors : int
+        Palette size, in [2, 256].
+
+    Returns
+    -------
+    (bytes, dict)
+        The PNG and ``{"width": ..., "height": ...}`` in CSS pixels (what an
+        IPython PNG formatter returns; myst-nb writes it on the ``<img>``).
+    """
+    import io
+
+    from PIL import Image
+
+    if not (isinstance(scale, int) and scale >= 1):
+        raise ValueError(f"scale must be an integer >= 1, got {scale!r}")
+    if not (isinstance(colors, int) and 2 <= colors <= 256):
+        raise ValueError(f"colors must be an integer in [2, 256], got {colors!r}")
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=PX_PER_INCH * scale, bbox_inches="tight",
+                pad_inches=PAD_IN)
+    raw = buf.getvalue()
+    im = Image.open(io.BytesIO(raw)).convert("RGB")
+    q = im.quantize(colors=colors, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+    out = io.BytesIO()
+    q.save(out, format="PNG", optimize=True)
+    png = out.getvalue() if out.tell() < len(raw) else raw
+    w, h = im.size
+    return png, {"width": w / scale, "height": h / scale}
+
+
+def use_book_figures(shell=None):
+    """Show matplotlib figures in this IPython session as the book does
+    (:func:`book_png`): each chapter's first cell calls it after
+    ``%matplotlib inline``. Outside IPython it does nothing.
+
+    Returns
+    -------
+    bool
+        True if the formatter was installed.
+    """
+    from matplotlib.figure import Figure
+
+    if shell is None:
+        try:
+            from IPython import get_ipython
+        except ImportError:          # pragma: no cover - IPython is a requirement
+            return False
+        shell = get_ipython()
+    if shell is None:
+        return False
+    shell.display_formatter.formatters["image/png"].for_type(Figure, book_png)
+    return True
 
 
 def make_figure(data, plot, label):
