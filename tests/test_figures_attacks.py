@@ -81,3 +81,14 @@ def test_benchmark_cases_render(case):
     name, func, kwargs, kind = case
     assert kind in ("analytic", "simulation")
     assert isinstance(func(**kwargs), matplotlib.figure.Figure)
+
+
+def test_attack_explorer_data_and_plot_apart():
+    # the explorer's data (kept by a live explorer) and its drawing on given axes
+    d = af.attack_explorer_data(tau=40.0, sigma=1e-8)
+    from clarinet_core import attacks as at
+    assert d["onset"] == at.onset_index(d["x"])  # same detector as the chapter
+    assert d["n"].size == d["x"].size == d["gamma"].size == int(min(6 * 40.0, 6000)) + 1
+    fig0, axes = plt.subplots(2, 1)
+    fig, ax = af.plot_attack_explorer(d, ax=axes)
+    assert fig is fig0 and len(axes[1].get_lines()) >= 2

@@ -23,10 +23,11 @@ import clarinet_core as cc
 from clarinet_core._numeric import digits_to_bits, to_mpf
 from clarinet_core import attacks as at
 from clarinet_core.sweep import cached
-from ._style import COLORS, new_figure
+from ._style import COLORS, axes_for, make_figure, new_figure
 
 __all__ = ["profiles_data", "plot_profiles", "attack_comparison", "plot_attack_comparison", "threshold_vs_tau",
-           "plot_threshold_vs_tau", "fig_attack_explorer", "prediction_errors",
+           "plot_threshold_vs_tau", "attack_explorer_data", "plot_attack_explorer", "fig_attack_explorer",
+           "prediction_errors",
            "N_REACH_FACTOR", "CLOSING_CASE", "closing_numbers", "BENCHMARK_CASES"]
 
 LN10 = math.log(10.0)
@@ -300,16 +301,16 @@ def plot_threshold_vs_tau(data, ax=None):
     return fig, ax
 
 
-def fig_attack_explorer(tau=300.0, gamma_M=0.8, zeta=0.5, sigma=1e-6, x0=0.0,
-                        seed=1, noise_on="gamma"):
-    """Explorer figure: a float64 exponential attack with noise σ on γ.
-
-    Top: γ_n and x_n; bottom: simulated |x - φ| and the prediction √(A+B)
-    (with B for noise on γ, σ and the float64 precision).
+def attack_explorer_data(tau=300.0, gamma_M=0.8, zeta=0.5, sigma=1e-6, x0=0.0,
+                         seed=1, noise_on="gamma"):
+    """Data of the explorer: a float64 exponential attack with noise σ on γ.
 
     Returns
     -------
-    matplotlib.figure.Figure
+    dict with ``n``, ``gamma``, ``x``, ``x_star`` (x*(γ_n)), ``w`` (simulated
+    |x - φ|), ``log10_pred`` (the prediction √(A+B), with B for noise on γ,
+    σ and the float64 precision), ``n_dt``, ``gamma_dt``, ``onset`` and
+    ``params``.
     """
     if not gamma_M > cc.GAMMA_ST + 0.02:
         raise ValueError(f"gamma_M = {gamma_M} must exceed gamma_st + 0.02 = {cc.GAMMA_ST + 0.02:.3f}")
@@ -318,28 +319,49 @@ def fig_attack_explorer(tau=300.0, gamma_M=0.8, zeta=0.5, sigma=1e-6, x0=0.0,
     x = cc.simulate_profile(zeta, g[1:], x0, sigma=sigma, seed=seed, noise_on=noise_on)
     w, _ = _actual_envelope(zeta, g, x, None)
     p = at.predict_profile(zeta, g, x0, sigma=sigma, noise_on=noise_on)
-    fig, ax = new_figure(2, 1, width=6.8, height=5.0, sharex=True)
-    n = np.arange(N + 1)
-    ax[0].plot(n, x, ",", color=COLORS["sim"])
-    ax[0].plot(n, g, color="tab:red", label="$\\gamma_n$")
-    ax[0].plot(n, cc.fixed_point(g, zeta), color=COLORS["fixed"], lw=0.8, label="x*($\\gamma_n$)")
+    return {"n": np.arange(N + 1), "gamma": g, "x": x, "x_star": cc.fixed_point(g, zeta),
+            "w": w, "log10_pred": p.log10_w, "n_dt": p.n_dt, "gamma_dt": p.gamma_dt,
+            "onset": at.onset_index(x),
+            "params": dict(tau=tau, gamma_M=gamma_M, zeta=zeta, sigma=sigma)}
+
+
+def plot_attack_explorer(data, ax=None):
+    """Draw :func:`attack_explorer_data`: (top) γ_n and x_n, (bottom) the
+    simulated |x - φ| and the prediction √(A+B).
+
+    Returns
+    -------
+    (fig, ax)
+    """
+    fig, ax = axes_for(ax, 2, 1, width=6.8, height=5.0, sharex=True)
+    n, P = data["n"], data["params"]
+    ax[0].plot(n, data["x"], ",", color=COLORS["sim"])
+    ax[0].plot(n, data["gamma"], color="tab:red", label="$\\gamma_n$")
+    ax[0].plot(n, data["x_star"], color=COLORS["fixed"], lw=0.8, label="x*($\\gamma_n$)")
     ax[0].set_ylabel("$x_n$, $\\gamma_n$")
     ax[0].legend(fontsize=8, loc="lower right")
     with np.errstate(divide="ignore"):
-        ax[1].plot(n, np.log10(w), color=COLORS["sim"], lw=0.7, label="simulated |x − φ|")
-    ax[1].plot(n, p.log10_w, color=COLORS["prediction"], ls="--", label="predicted √(A+B)")
-    on = at.onset_index(x)
-    if p.n_dt is not None:
-        ax[1].axvline(p.n_dt, color="tab:red", ls=":", lw=1, label=f"$\\gamma_{{dt}}$ = {p.gamma_dt:.3f}")
-    if on is not None:
-        ax[1].axvline(on, color="k", ls=":", lw=1, label=f"simulated onset n = {on}")
+        ax[1].plot(n, np.log10(data["w"]), color=COLORS["sim"], lw=0.7, label="simulated |x − φ|")
+    ax[1].plot(n, data["log10_pred"], color=COLORS["prediction"], ls="--", label="predicted √(A+B)")
+    if data["n_dt"] is not None:
+        ax[1].axvline(data["n_dt"], color="tab:red", ls=":", lw=1,
+                      label=f"$\\gamma_{{dt}}$ = {data['gamma_dt']:.3f}")
+    if data["onset"] is not None:
+        ax[1].axvline(data["onset"], color="k", ls=":", lw=1,
+                      label=f"simulated onset n = {data['onset']}")
     ax[1].set_ylim(-20, 1)
     ax[1].set_xlabel("n")
     ax[1].set_ylabel("log10 $|w_n|$")
     ax[1].legend(fontsize=8, loc="lower right")
-    ax[0].set_title(f"τ = {tau:g}, $\\gamma_M$ = {gamma_M:.2f}, ζ = {zeta:.2f}, σ = {sigma:.1e} (on γ), float64",
-                    fontsize=9)
-    return fig
+    ax[0].set_title(f"τ = {P['tau']:g}, $\\gamma_M$ = {P['gamma_M']:.2f}, ζ = {P['zeta']:.2f}, "
+                    f"σ = {P['sigma']:.1e} (on γ), float64", fontsize=9)
+    return fig, ax
+
+
+#: the explorer's figure: data apart from drawing, so that a live explorer
+#: keeps the data of the last parameter sets (``clarinet_core.live.LiveFigure``)
+fig_attack_explorer = make_figure(attack_explorer_data, plot_attack_explorer,
+                                  "Realistic attacks: exponential attack with noise")
 
 
 def closing_numbers(digits=(200, 12)):
