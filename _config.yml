@@ -83,6 +83,11 @@ sphinx:
   local_extensions:
     edition_bibliography: book/_ext
   config:
+    # book/_root/index.html: the landing page at the site root, a redirect to
+    # book/index.html that names the icon (Jupyter Book's own redirect stub
+    # has none, so browsers asked for /favicon.ico: a 404, seen in CI)
+    html_extra_path:
+      - book/_root
     # Jupyter Book's default extension list minus `sphinx_thebe` (it puts a
     # CDN URL, in an inline script emitted twice, into every page) and
     # `sphinx.ext.intersphinx` (network). `sphinx_multitoc_numbering` is
