@@ -174,7 +174,7 @@ def book_png(fig, scale=HIDPI, colors=PNG_COLORS):
     """
     import io
 
-    from PIL import Image
+    from ..live import compact_png
 
     if not (isinstance(scale, int) and scale >= 1):
         raise ValueError(f"scale must be an integer >= 1, got {scale!r}")
@@ -184,13 +184,8 @@ def book_png(fig, scale=HIDPI, colors=PNG_COLORS):
     fig.savefig(buf, format="png", dpi=PX_PER_INCH * scale, bbox_inches="tight",
                 pad_inches=PAD_IN)
     raw = buf.getvalue()
-    im = Image.open(io.BytesIO(raw)).convert("RGB")
-    q = im.quantize(colors=colors, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
-    out = io.BytesIO()
-    q.save(out, format="PNG", optimize=True)
-    png = out.getvalue() if out.tell() < len(raw) else raw
-    w, h = im.size
-    return png, {"width": w / scale, "height": h / scale}
+    w, h = (int.from_bytes(raw[i:i + 4], "big") for i in (16, 20))      # IHDR size
+    return compact_png(raw, colors), {"width": w / scale, "height": h / scale}
 
 
 def use_book_figures(shell=None):

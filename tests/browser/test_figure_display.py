@@ -23,17 +23,10 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import toc_pages
+# the pages, the two widths and the widget wait of the reading tests
+from test_reading import JS_WIDGETS_RENDERED, PAGES, WAIT_MS, WIDTHS
 
 pytestmark = pytest.mark.browser
-
-PAGES = toc_pages()
-WAIT_MS = 30_000
-WIDTHS = {
-    "desktop1300": dict(viewport={"width": 1300, "height": 900}),
-    "phone390": dict(viewport={"width": 390, "height": 844}, is_mobile=True,
-                     has_touch=True, device_scale_factor=2),
-}
 
 JS_IMAGES = r"""() => {
   const art = document.querySelector('article.bd-article') || document.querySelector('main');
@@ -64,11 +57,7 @@ def images(browser, book_server):
             try:
                 page = ctx.new_page()
                 page.goto(f"{book_server}/{page_name}.html", wait_until="load", timeout=WAIT_MS)
-                page.wait_for_function(
-                    """() => [...document.querySelectorAll(
-                         'script[type="application/vnd.jupyter.widget-view+json"]')]
-                         .every(s => s.parentElement.querySelector('.jupyter-widgets'))""",
-                    timeout=WAIT_MS)
+                page.wait_for_function(JS_WIDGETS_RENDERED, timeout=WAIT_MS)
                 page.evaluate("() => [...document.images].forEach(i => { i.loading = 'eager'; })")
                 page.wait_for_function("() => [...document.images].every(i => i.complete)",
                                        timeout=WAIT_MS)
