@@ -84,8 +84,8 @@ sphinx:
     edition_bibliography: book/_ext
   config:
     # book/_root/index.html: the landing page at the site root, a redirect to
-    # book/index.html that names the icon (Jupyter Book's own redirect stub
-    # has none, so browsers asked for /favicon.ico: a 404, seen in CI)
+    # book/index.html with an empty inline icon, so that it requests nothing
+    # (Jupyter Book's own stub made browsers ask for /favicon.ico: a 404 in CI)
     html_extra_path:
       - book/_root
     # Jupyter Book's default extension list minus `sphinx_thebe` (it puts a
