@@ -63,6 +63,7 @@ from clarinet_core.numerics.arith import (MAX_DIGITS, MAX_ORDER, reads_numbers, 
                                           check_range, check_zeta, digits_to_bits,
                                           is_mp, log_precision, param_mpf, param_mpfr,
                                           to_mpf)
+from clarinet_core.theory._series_jit import taylor_float
 from clarinet_core.theory.fixed_point import dG_fixed, gamma_ss, gamma_st
 from clarinet_core.model.raman import G, G_inverse
 
@@ -79,7 +80,9 @@ __all__ = ["perturbation_terms", "perturbation_taylor", "invariant_curve",
 # coefficients stay O(1) in m (S_0 = sqrt(γ) Σ binom(1/2, m) t^m).  Sums of
 # products Σ_a X_a Y_{i-a} are done for all a at once (one numpy call per
 # Taylor shift), so the number of numpy calls grows like K² and the
-# arithmetic like K⁴/24 multiply-adds per point (K = 65: ~1.1e6).
+# arithmetic like K⁴/24 multiply-adds per point (K = 65: ~1.1e6).  This
+# vectorised form serves gmpy2 numbers; float64 goes through the same
+# recursion compiled point block by point block (:mod:`._series_jit`).
 
 def _conv_sum(X, Y, n, out, sign=1):
     """out[:, :n] += sign Σ_a (X_a * Y_a) truncated to n coefficients.
@@ -414,8 +417,11 @@ def _lam_arg(lam, param):
 
 
 def _taylor_float(g, zeta, K, lam=1.0):
-    with np.errstate(over="ignore", invalid="ignore"):
-        Phi = _taylor_kernel(g, float(zeta), K, 1.0, _lam_arg(lam, float))
+    lam = _lam_arg(lam, float)
+    s0 = None
+    if lam is not None:
+        s0 = _fixed_point_root(g, (1 - lam) / (1 + lam) * float(zeta), 1.0)
+    Phi = taylor_float(g, float(zeta), K, lam, s0)
     if not np.all(np.isfinite(Phi)):
         bad = g[~np.all(np.isfinite(Phi), axis=(0, 2))]
         raise ValueError(f"order = {K}: the perturbation terms overflow float64 "
