@@ -39,8 +39,8 @@ def test_every_point_is_independent_of_its_block():
     # the same γ alone, or as the 3rd of 11 (blocks of B padded), gives the
     # same coefficients bit for bit
     g = np.linspace(0.1, 0.9, 11)
-    whole = sj.taylor_float(g, 0.5, 6, None)
-    alone = sj.taylor_float(g[2:3], 0.5, 6, None)
+    whole = sj._compute(g, 0.5, 6, None)
+    alone = sj._compute(g[2:3], 0.5, 6, None)
     np.testing.assert_array_equal(whole[:, 2:3, :], alone)
 
 
@@ -48,12 +48,12 @@ def test_threads_give_the_same_numbers(monkeypatch):
     # the split between threads only distributes whole blocks
     g = np.linspace(0.1, 0.9, 40)
     monkeypatch.setattr(sj, "THREADS", 1)
-    one = sj.taylor_float(g, 0.5, 12, 0.9, inv._fixed_point_root(g, 0.1 / 1.9 * 0.5, 1.0))
+    one = sj._compute(g, 0.5, 12, 0.9, inv._fixed_point_root(g, 0.1 / 1.9 * 0.5, 1.0))
     monkeypatch.setattr(sj, "THREADS", 2)
     monkeypatch.setattr(sj, "PARALLEL_WORK", 0)
-    two = sj.taylor_float(g, 0.5, 12, 0.9, inv._fixed_point_root(g, 0.1 / 1.9 * 0.5, 1.0))
+    two = sj._compute(g, 0.5, 12, 0.9, inv._fixed_point_root(g, 0.1 / 1.9 * 0.5, 1.0))
     np.testing.assert_array_equal(one, two)
 
 
 def test_no_points_gives_an_empty_table():
-    assert sj.taylor_float(np.array([]), 0.5, 3, None).shape == (4, 0, 4)
+    assert sj._compute(np.array([]), 0.5, 3, None).shape == (4, 0, 4)

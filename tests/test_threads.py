@@ -300,3 +300,46 @@ def test_fixed_point_and_eq18_on_gmpy2_numbers_equal_the_mpmath_ones():
                cc.d2G_fixed(mpmath.mpf("0.42"), mpmath.mpf("0.5"))]
     assert all(isinstance(v, gmpy2.mpfr) for v in ours)
     assert [to_mpf(v)._mpf_ for v in ours] == [v._mpf_ for v in ref]   # exact conversion
+
+
+# The rule for threads (numerics.arith, "Precision is local"): digits= is
+# local to the thread, also for mpmath inputs; mpmath's own precision is
+# process-wide, and a call that sees it change raises PrecisionChanged.
+MP_INPUTS = None
+
+
+def _mp_job(k):
+    d = (20, 45, 80)[k % 3]
+    # each thread sets its own mpmath precision, as a user would; the result
+    # must come from digits= alone
+    with mpmath.workdps(10 + 7 * k):
+        g, x = cc.simulate(MP_INPUTS[0], 1e-3, MP_INPUTS[1], MP_INPUTS[2], 200, digits=d)
+    return [v._mpf_ for v in x]
+
+
+def test_mpmath_inputs_with_digits_are_thread_safe():
+    global MP_INPUTS
+    with mpmath.workdps(60):
+        MP_INPUTS = (mpmath.mpf("0.5"), mpmath.mpf("0.1"), mpmath.mpf(1) / 7)
+    serial = [_mp_job(k) for k in range(36)]
+    with ThreadPoolExecutor(6) as pool:
+        threaded = list(pool.map(_mp_job, range(36)))
+    assert threaded == serial
+
+
+def test_a_precision_change_during_an_mpmath_call_is_an_error():
+    from clarinet_core.numerics.arith import PrecisionChanged, reads_numbers
+
+    @reads_numbers
+    def other_thread_sets_dps(x):
+        mpmath.mp.dps = 30               # what a workdps of another thread does
+        return x
+
+    saved = mpmath.mp.prec
+    try:
+        with pytest.raises(PrecisionChanged, match="digits="):
+            other_thread_sets_dps(mpmath.mpf(1))
+        mpmath.mp.prec = saved
+        assert other_thread_sets_dps(0.5) == 0.5      # float64 never reads it
+    finally:
+        mpmath.mp.prec = saved

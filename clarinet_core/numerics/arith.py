@@ -31,9 +31,23 @@ No function changes mpmath's or gmpy2's global precision: high precision is
 computed on gmpy2 numbers in a thread-local ``gmpy2.context`` and converted
 to mpmath exactly (:func:`to_mpf`), so concurrent calls at different digits
 are independent.
+
+The rule for threads: **precision comes from ``digits``, or from the inputs'
+own library**.
+
+* ``digits=`` (and gmpy2 numbers, in a ``gmpy2.local_context``) is local to
+  the thread: calls in threads give the serial results bit for bit, whatever
+  the inputs are (floats, mpmath or gmpy2 numbers).
+* mpmath numbers without ``digits`` are computed at mpmath's precision,
+  ``mpmath.mp.prec``.  mpmath keeps it for the whole process, and its
+  arithmetic reads it at every operation, so ``mpmath.workdps`` in one thread
+  changes it for every thread.  A call that sees mpmath's precision change
+  while it runs raises :class:`PrecisionChanged` instead of returning a
+  result computed partly at another precision.  In threads, pass ``digits``.
 """
 from __future__ import annotations
 
+import contextvars
 import decimal
 import fractions
 import functools
@@ -57,7 +71,7 @@ __all__ = [
     "precision", "log_precision", "effective_sigma", "log_effective_sigma",
     "MAX_DIGITS", "MAX_ORDER", "MAX_N_ITER", "read_number", "reads_numbers",
     "check_seed", "work_budget", "check_work", "WORK_BUDGET", "MEMORY_BUDGET",
-    "BUDGET_ENV", "hp_bytes",
+    "BUDGET_ENV", "hp_bytes", "PrecisionChanged", "EXPECTED",
 ]
 
 
@@ -394,9 +408,39 @@ def reads_numbers(func):
     pos = [p.name for p in params if p.kind in (p.POSITIONAL_ONLY,
                                                  p.POSITIONAL_OR_KEYWORD)]
     var = next((p.name for p in params if p.kind == p.VAR_POSITIONAL), "args")
+    # flags: the parameters whose default is True or False take only a bool
+    # (an integer such as 2**53 + 1 would otherwise pass as "true")
+    flags = {p.name for p in params if isinstance(p.default, bool)}
 
     @functools.wraps(func)
     def wrapper(*args, **kwargs):
+        # watched: the outermost public call of a thread, with mpmath inputs
+        # and without digits= (the other calls never read mpmath's precision;
+        # the package's own inner calls follow their caller's rule)
+        if _OUTER.get():
+            return _wrapped(*args, **kwargs)
+        token = _OUTER.set(True)
+        if kwargs.get("digits") is not None or not (is_mp(*args) or is_mp(*kwargs.values())):
+            try:
+                return _wrapped(*args, **kwargs)
+            finally:
+                _OUTER.reset(token)
+        prec0 = mpmath.mp.prec
+        try:
+            out = _wrapped(*args, **kwargs)
+        except PrecisionChanged:
+            raise
+        except Exception:
+            if mpmath.mp.prec != prec0:
+                raise PrecisionChanged(func.__name__, prec0) from None
+            raise
+        finally:
+            _OUTER.reset(token)
+        if mpmath.mp.prec != prec0:
+            raise PrecisionChanged(func.__name__, prec0)
+        return out
+
+    def _wrapped(*args, **kwargs):
         named = []
         if args:
             args = tuple(read_number(pos[i] if i < len(pos) else var, a)
@@ -405,6 +449,10 @@ def reads_numbers(func):
         if kwargs:
             kwargs = {k: read_number(k, v) for k, v in kwargs.items()}
             named.extend(kwargs.items())
+        if flags:
+            for k, v in named:
+                if k in flags and not isinstance(v, (bool, np.bool_)):
+                    raise TypeError(f"{k} must be True or False, got {_fmt_any(v)}")
         _check_hp_precision(named)
         try:
             return func(*args, **kwargs)
@@ -417,10 +465,11 @@ def reads_numbers(func):
             if not ext:
                 raise
             given = ", ".join(f"{k} = {_fmt_any(v)}" for k, v in ext)
+            want = "; ".join(f"{k} must be {_expected(k)}" for k, _ in ext)
             raise ValueError(f"{func.__name__}: {given} is outside the range this "
                              f"function computes in float64 ({type(exc).__name__}: "
                              f"{exc}); use values between 1e-100 and 1e100 in "
-                             "magnitude") from exc
+                             f"magnitude ({want})") from exc
         except (TypeError, ValueError) as exc:
             # an error from deep inside (numpy, math) that names no parameter:
             # blame the arguments that can cause it, containers where the
@@ -436,10 +485,51 @@ def reads_numbers(func):
             if not ext:
                 raise
             given = ", ".join(f"{k} = {_fmt_any(v)}" for k, v in ext)
+            want = "; ".join(f"{k} must be {_expected(k)}" for k, _ in ext)
             raise type(exc)(f"{func.__name__}: {given} is outside the valid arguments "
-                            f"of this function ({type(exc).__name__}: {msg})") from exc
+                            f"of this function: {want} ({type(exc).__name__}: {msg})") from exc
     wrapper.reads_numbers = True
     return wrapper
+
+
+#: inside a public call (see :func:`reads_numbers`), per thread
+_OUTER = contextvars.ContextVar("clarinet_core_watched_call", default=False)
+
+
+class PrecisionChanged(RuntimeError):
+    """mpmath's process-wide precision changed during a call computed at it
+    (mpmath inputs without ``digits``): another thread set it.  Pass ``digits``
+    in threads (see the module docstring, "Precision is local")."""
+
+    def __init__(self, func, prec):
+        super().__init__(
+            f"{func}: mpmath's precision changed from {prec} bits while the call "
+            "computed at it (mpmath's precision is shared by every thread of the "
+            "process); in threads, pass digits=, which is local to the thread")
+
+
+#: what the last line of defence of :func:`reads_numbers` says a parameter
+#: must be, by name (the model's own ranges; a function may narrow them, and
+#: its own check says so first)
+EXPECTED = {
+    "zeta": "a real number in (0, 1)",
+    "lam": "a real number in (0, 1]",
+    "eps": "a real number in (0, 1)",
+    "sigma": "a real number in [0, 1e300]",
+    "gamma": "a real number, or an array of them (a mouth pressure: in [0, 1] for "
+             "the thresholds and ramps)",
+    "gamma0": "a real number in [0, 1]",
+    "gamma_M": "a real number in [0, 1]",
+    "x": "a real number, or an array of them",
+    "x0": "a real number in [-10, 10]",
+    "digits": f"None or an integer in [5, {MAX_DIGITS}]",
+    "order": f"an integer in [0, {MAX_ORDER}]",
+    "n_iter": f"an integer in [1, {MAX_N_ITER}]",
+}
+
+
+def _expected(name):
+    return EXPECTED.get(name, "a real number, or an array of real numbers of one shape")
 
 
 def _reject_type(name, x):

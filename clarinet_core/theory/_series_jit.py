@@ -20,7 +20,8 @@ import os
 import numba
 import numpy as np
 
-__all__ = ["taylor_float", "THREADS", "PARALLEL_WORK"]
+# an implementation module of clarinet_core.theory.invariant: no public names
+__all__: list[str] = []
 
 #: threads of a large call (at most the processors this process may use)
 THREADS = max(1, min(2, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
@@ -229,7 +230,7 @@ def _comb(L):
     return c
 
 
-def taylor_float(g, zeta, K, lam, s0=None):
+def _compute(g, zeta, K, lam, s0=None):
     """Phi (K+1, N, K+1): Phi[i, n, m] the t-coefficient m of φ_i at g[n].
 
     Parameters

@@ -63,7 +63,7 @@ from clarinet_core.numerics.arith import (MAX_DIGITS, MAX_ORDER, reads_numbers, 
                                           check_range, check_zeta, digits_to_bits,
                                           is_mp, log_precision, param_mpf, param_mpfr,
                                           to_mpf)
-from clarinet_core.theory._series_jit import taylor_float
+from clarinet_core.theory import _series_jit
 from clarinet_core.theory.fixed_point import dG_fixed, gamma_ss, gamma_st
 from clarinet_core.model.raman import G, G_inverse
 
@@ -421,7 +421,7 @@ def _taylor_float(g, zeta, K, lam=1.0):
     s0 = None
     if lam is not None:
         s0 = _fixed_point_root(g, (1 - lam) / (1 + lam) * float(zeta), 1.0)
-    Phi = taylor_float(g, float(zeta), K, lam, s0)
+    Phi = _series_jit._compute(g, float(zeta), K, lam, s0)
     if not np.all(np.isfinite(Phi)):
         bad = g[~np.all(np.isfinite(Phi), axis=(0, 2))]
         raise ValueError(f"order = {K}: the perturbation terms overflow float64 "
