@@ -39,7 +39,7 @@ from clarinet_core.numerics.arith import (reads_numbers, MPFR, as_result as _as_
                                           check_range, check_zeta, is_hp, is_lossless,
                                           is_mp, log_abs, param_mpf, param_mpfr,
                                           param_reader, sqrt_of)
-from clarinet_core.model.raman import F, G, _G_scalar, _solve_open, sqrt_gamma_ss
+from clarinet_core.model.raman import F, G, _G_array, _G_scalar, _solve_open, sqrt_gamma_ss
 
 __all__ = ["GAMMA_ST", "beta", "lam_min", "check_loss", "gamma_st", "sqrt_gamma_st",
            "gamma_st_small_loss", "gamma_ss", "gamma_extinction", "gamma_beating",
@@ -763,11 +763,14 @@ def static_bifurcation(gamma, zeta, n_transient=2000, n_keep=16, x0=None, *,
     g = np.atleast_1d(_gamma_arr(gamma))
     x = ((np.asarray(fixed_point(g, zeta, lam=lam)) + 1e-3) if x0 is None
          else np.full_like(g, x0))
-    kw = {} if is_lossless(lam) else {"lam": lam}
+    # the inputs are checked once above: the steps call G's float64 kernel
+    # itself (the public G would check them again at every step)
+    x, g = np.broadcast_arrays(np.asarray(x, float), np.asarray(g, float))
+    z, la = float(zeta), (None if is_lossless(lam) else float(lam))
     for _ in range(n_transient):
-        x = G(x, g, zeta, **kw)
+        x = _G_array(x, g, z, la)[0]
     out = np.empty((g.size, n_keep))
     for k in range(n_keep):
-        x = G(x, g, zeta, **kw)
+        x = _G_array(x, g, z, la)[0]
         out[:, k] = x
     return out
