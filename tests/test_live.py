@@ -447,3 +447,66 @@ def test_css_width_is_100_px_per_inch():
 def test_css_width_rejects_non_png():
     with pytest.raises(ValueError, match="png"):
         images.css_width(b"GIF89a" + bytes(20), images.DPI)
+
+
+# ---------------------------------------------------------------- prefetch --
+def test_neighbours_of_a_log_slider_are_on_its_exponent_grid():
+    # the browser moves a FloatLogSlider on min + k·step of the exponent: from
+    # ε = 0.01 on the grid -3 + 0.5 k, the steps are 10^-2.5 and 10^-1.5
+    s = widgets.FloatLogSlider(value=0.01, base=10, min=-3, max=-1, step=0.5)
+    got = [kw["eps"] for kw in live.neighbours({"eps": s}, {"eps": 0.01})]
+    assert got == pytest.approx([10 ** -2.5, 10 ** -1.5], rel=1e-11)
+
+
+def test_neighbours_of_a_linear_slider_stop_at_its_ends():
+    s = widgets.FloatSlider(value=0.9, min=0.34, max=0.9, step=0.01)
+    assert [kw["g"] for kw in live.neighbours({"g": s}, {"g": 0.9})] == [0.89]
+
+
+def test_neighbours_of_a_selection_are_the_next_options():
+    s = widgets.SelectionSlider(options=[("a", 1), ("b", 2), ("c", 3)], value=1)
+    assert live.neighbours({"k": s}, {"k": 1, "fixed": 0}) == [{"k": 2, "fixed": 0}]
+
+
+def test_the_slider_moved_last_comes_first_in_its_direction():
+    a = widgets.IntSlider(value=5, min=0, max=10, step=1)
+    b = widgets.IntSlider(value=5, min=0, max=10, step=1)
+    got = live.neighbours({"a": a, "b": b}, {"a": 5, "b": 5}, moved=("b", 4))
+    assert got[:2] == [{"a": 5, "b": 6}, {"a": 5, "b": 4}]
+
+
+def test_a_prefetched_step_only_redraws():
+    from clarinet_core.book.figures import make_figure
+
+    _DATA_CALLS.clear()
+    lf = live.LiveFigure(make_figure(_count_data, _plot_n, "toy"))
+    lf.png(a=0.1)
+    lf.prefetch([{"a": 0.2}, {"a": 0.1}]).join()
+    assert _DATA_CALLS == [0.1, 0.2]            # 0.1 was kept: not recomputed
+    lf.png(a=0.2)
+    assert _DATA_CALLS == [0.1, 0.2]            # the step found its data
+
+
+def _fails_above(a=0.5, n=1):
+    if a > 0.5:
+        raise ValueError("a = 0.6 is outside the valid range (0, 0.5]")
+    return {"a": a, "n": n}
+
+
+def test_a_neighbour_outside_the_domain_is_skipped_and_raises_when_reached():
+    from clarinet_core.book.figures import make_figure
+
+    lf = live.LiveFigure(make_figure(_fails_above, _plot_n, "toy"))
+    lf.prefetch([{"a": 0.6}, {"a": 0.4}]).join()
+    assert lf.cached(a=0.4) and not lf.cached(a=0.6)
+    with pytest.raises(ValueError, match="valid range"):
+        lf.png(a=0.6)
+
+
+def test_a_float_from_the_browser_finds_the_value_computed_here():
+    # 12 significant digits in the key: 10**-1.5 computed in another order
+    from clarinet_core.book.figures import make_figure
+
+    lf = live.LiveFigure(make_figure(_count_data, _plot_n, "toy"))
+    lf.prefetch([{"a": float(f"{10 ** -1.5:.12g}")}]).join()
+    assert lf.cached(a=math.pow(10, -1.5))

@@ -110,11 +110,17 @@ def explorer(fig_func, sliders, fixed=None, dpi=None, extra=None, vary=None, cap
     figure = live.LiveFigure(fig_func, dpi=images.LIVE_DPI if dpi is None else dpi)
     extras = {}
 
+    keyword_of = {id(s): k for k, s in sliders.items()}
+
     def update(change=None):
         values = {k: s.value for k, s in sliders.items()}
         try:
             t0 = time.perf_counter()
             png = figure.png(**fixed, **values)
+            # the next step of any slider: its data computed while the reader looks
+            moved = None if change is None else (keyword_of.get(id(change["owner"])),
+                                                 change["old"])
+            figure.prefetch(live.neighbours(sliders, {**fixed, **values}, moved))
             image.value = png
             image.width = str(images.css_width(png, figure.dpi))
             t = figure.timings

@@ -36,7 +36,10 @@ from __future__ import annotations
 
 import html
 import itertools
+import math
 import os
+import threading
+import time
 
 from clarinet_core.book.frames import WORKERS, compute_frames
 from clarinet_core.book.grids import (_css_token, frame_class, grid_spec, slider_grid,
@@ -44,7 +47,7 @@ from clarinet_core.book.grids import (_css_token, frame_class, grid_spec, slider
 from clarinet_core.book.images import DPI, LIVE_DPI, css_width, fast_png
 
 __all__ = ["ENV_VAR", "REGISTRY", "static_mode", "caption_widget", "mode_line", "promise_line",
-           "static_explorer", "LiveFigure", "SYMBOLS"]
+           "static_explorer", "LiveFigure", "neighbours", "SYMBOLS"]
 
 #: environment variable that selects the static mode (set by ``make html``)
 ENV_VAR = "CLARINET_STATIC_EXPLORERS"
@@ -286,6 +289,68 @@ def static_explorer(fig_func, sliders, fixed=None, extra=None, vary=None, dpi=DP
 # --------------------------------------------------------------------------
 
 
+def _slider_steps(slider):
+    """The values one step below and above a slider's value, within its range
+    (the nearer options of a selection; ``± step`` of a linear slider; ``×/÷
+    base^step`` of a logarithmic one)."""
+    v = slider.value
+    if hasattr(slider, "_options_values"):            # SelectionSlider, Dropdown
+        opts, i = list(slider._options_values), slider.index
+        return [opts[j] for j in (i - 1, i + 1) if i is not None and 0 <= j < len(opts)]
+    step = getattr(slider, "step", None)
+    if not step or isinstance(v, bool):
+        return []
+    # the browser's slider moves on the grid min + k·step (of the exponent for
+    # a logarithmic slider), whatever the starting value
+    log = type(slider).__name__ == "FloatLogSlider"
+    x = math.log(v, slider.base) if log else v
+    k = round((x - slider.min) / step)
+    out = []
+    for j in (k - 1, k + 1):
+        y = slider.min + j * step
+        if slider.min - 1e-9 * step <= y <= slider.max + 1e-9 * step:
+            out.append(slider.base ** y if log else y)
+    if isinstance(v, int):
+        return [int(round(y)) for y in out]
+    return [float(f"{y:.12g}") for y in out]
+
+
+def neighbours(sliders, values, moved=None):
+    """Parameter sets one slider step away from ``values`` (``{keyword: value}``,
+    the explorer's current values with its fixed ones), for
+    :meth:`LiveFigure.prefetch`; the slider ``moved`` last comes first, its
+    value further in the same direction first.
+
+    Parameters
+    ----------
+    sliders : dict
+        ``{keyword: ipywidgets slider}`` of the explorer.
+    values : dict
+        The full keyword arguments of the shown picture.
+    moved : tuple, optional
+        ``(keyword, old value)`` of the last move.
+
+    Returns
+    -------
+    list of dict
+    """
+    order = list(sliders)
+    if moved is not None and moved[0] in sliders:
+        order.remove(moved[0])
+        order.insert(0, moved[0])
+    out = []
+    for k in order:
+        steps = _slider_steps(sliders[k])
+        if moved is not None and k == moved[0] and len(steps) == 2:
+            try:
+                if moved[1] < values[k]:              # moving up: the upper one first
+                    steps = steps[::-1]
+            except TypeError:                         # options that do not compare
+                pass
+        out.extend({**values, k: v} for v in steps)
+    return out
+
+
 def _clear_axes(ax):
     """Empty ``ax`` for a redraw, keeping its Axis objects (``cla`` rebuilds every
     tick; this is about a third faster): the plotted artists, legend, titles and
@@ -329,22 +394,67 @@ class LiveFigure:
         self.fig = self.axes = None
         self._data = OrderedDict()
         self.timings = {}
+        # one computation at a time (the reader's or the prefetch's): the
+        # physics and its caches are never run concurrently by an explorer
+        self._computing = threading.Lock()
+        self._generation = 0
+        self.prefetched = {}
 
     @staticmethod
     def _key(kw):
-        return tuple(sorted((k, repr(v)) for k, v in kw.items()))
+        # floats to 12 significant digits: a value sent back by the browser's
+        # slider (computed there as min + k·step, or base**exponent) finds the
+        # neighbour computed here in advance
+        return tuple(sorted((k, repr(float(f"{v:.12g}")) if type(v) is float else repr(v))
+                            for k, v in kw.items()))
+
+    def cached(self, **kw):
+        """Whether the data for ``kw`` is kept (a slider move there only redraws)."""
+        return self._key(kw) in self._data
 
     def data(self, **kw):
         """``fig_func.data(**kw)``, from the cache when these parameters were seen."""
         key = self._key(kw)
-        if key in self._data:
-            self._data.move_to_end(key)
-            return self._data[key]
-        d = self.fig_func.data(**kw)
-        self._data[key] = d
-        while len(self._data) > self.cache_size:
-            self._data.popitem(last=False)
-        return d
+        with self._computing:
+            if key in self._data:
+                self._data.move_to_end(key)
+                return self._data[key]
+            d = self.fig_func.data(**kw)
+            self._data[key] = d
+            while len(self._data) > self.cache_size:
+                self._data.popitem(last=False)
+            return d
+
+    def prefetch(self, kws):
+        """Compute in a background thread the data of the parameter sets ``kws``
+        (in order; the neighbours of the shown values on the sliders,
+        :func:`neighbours`), so that a slider step to one of them only redraws.
+
+        A later call supersedes this one (the thread stops before its next set).
+        Parameter sets outside the figure's domain are skipped: the error shows
+        when the slider reaches them.  Returns the thread (None if nothing to do);
+        ``prefetched`` maps each computed key to its seconds.
+        """
+        self._generation += 1
+        gen = self._generation
+        todo = [kw for kw in kws if not self.cached(**kw)]
+        if not todo or not hasattr(self.fig_func, "data"):
+            return None
+
+        def run():
+            for kw in todo:
+                if self._generation != gen:
+                    return
+                t0 = time.perf_counter()
+                try:
+                    self.data(**kw)
+                except Exception:        # outside the domain: shown when reached
+                    continue
+                self.prefetched[self._key(kw)] = time.perf_counter() - t0
+
+        thread = threading.Thread(target=run, name="explorer-prefetch", daemon=True)
+        thread.start()
+        return thread
 
     def _draw(self, d):
         plot = self.fig_func.plot
@@ -370,8 +480,6 @@ class LiveFigure:
 
     def png(self, **kw):
         """PNG bytes of the figure for the keyword arguments ``kw``."""
-        import time
-
         t0 = time.perf_counter()
         if not (hasattr(self.fig_func, "data") and hasattr(self.fig_func, "plot")):
             import matplotlib.pyplot as plt
