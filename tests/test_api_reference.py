@@ -75,7 +75,12 @@ def home(modname, name):
     if target is not None:
         if target.__name__ == name:
             return target.__module__, name
-        return modname, name                   # an alias: documented where it is bound
+        # an alias: documented where it is bound, which a package that
+        # re-exports it (``from .article import *``) is not
+        for m in [modname] + layer_modules():
+            if name in _assigned(m) and getattr(importlib.import_module(m), name, None) is obj:
+                return m, name
+        return modname, name
     for m in [modname] + layer_modules():
         if name in _assigned(m) and getattr(importlib.import_module(m), name, None) is obj:
             return m, name

@@ -30,7 +30,8 @@ def package_copy(tmp_path):
 def test_physics_files_hold_the_physics_and_not_the_book_support():
     files = C.physics_files()
     for physics in ("model/simulation.py", "theory/recipe.py", "theory/invariant.py",
-                    "theory/attacks.py", "experiments/cases.py", "experiments/openwind.py",
+                    "theory/attacks.py", "experiments/cases/article.py",
+                    "experiments/cases/attacks.py", "experiments/openwind.py",
                     "model/raman.py"):
         assert physics in files
     for support in ("book/figures/attacks_figs.py", "book/figures/_style.py", "book/ledger.py",

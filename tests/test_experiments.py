@@ -133,9 +133,9 @@ def test_display_names_of_the_examples_are_the_same_cases():
 
 
 # --------------------------------------------------------------------------
-# one cache: nothing but experiments.py memoises physics (issue 8)
+# one cache: nothing but experiments.cache.cached memoises physics
 # --------------------------------------------------------------------------
-_PACKAGE = Path(X.__file__).parent
+_PACKAGE = Path(X.__file__).parents[2]      # clarinet_core/, every module of the package
 _MEMO = {"lru_cache", "cache"}
 
 
