@@ -247,7 +247,7 @@ benchmark: setup
 
 # The README's figure, drawn by clarinet_core (Fig. sim09).
 readme-figure: setup
-	$(VPY) -c "from clarinet_core.book.figures import save_readme_figure; print(save_readme_figure('docs/readme_figure.png'))"
+	$(VPY) -c "from clarinet_core.book.figures.interruption import save_readme_figure; print(save_readme_figure('docs/readme_figure.png'))"
 
 # ----------------------------------------------------------------- clean --
 

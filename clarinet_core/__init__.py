@@ -8,12 +8,7 @@ theory and the prediction recipe. They need numpy, scipy, mpmath and gmpy2
 (platformdirs for the cache directory, :mod:`clarinet_core.experiments.paths`); figures,
 explorers and the book need the ``[book]`` extra.
 """
-from importlib import metadata as _metadata
-
-try:
-    __version__ = _metadata.version("clarinet-core")
-except _metadata.PackageNotFoundError:     # a source tree that is not installed
-    __version__ = "0+unknown"
+from clarinet_core._version import __version__
 from clarinet_core.model.raman import (F, G, G_inverse, dG, incoming_wave,
                                        pressure_from_x)
 from clarinet_core.theory.fixed_point import (GAMMA_ST, beta, lam_min, check_loss,

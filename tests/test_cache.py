@@ -253,14 +253,13 @@ def test_a_warning_names_an_unreadable_file(tmp_path, monkeypatch):
 
 
 # --------------------------------------------------------------------------
-# figure modules read experiments; they run no simulation of their own
+# the book support reads experiments; it runs no simulation of its own
 # --------------------------------------------------------------------------
+#: the functions that simulate the map (or run openwind): called in the
+#: experiments layer only, behind the cache
 _SIMULATIONS = {"simulate", "simulate_profile", "simulate_ensemble", "simulate_ensemble_profile",
                 "simulate_ramp", "sweep", "ensemble_threshold", "predict_profile", "run",
-                "iterate_constant", "openwind_raw"}
-#: calls left in figure modules, with the reason
-_ALLOWED = {("static.py", "iterate_constant"): "a few float64 iterations at constant γ, "
-            "drawn live by the static explorer"}
+                "iterate_constant", "openwind_raw", "map_signal", "simulated_onset"}
 
 
 def _simulation_calls(source):
@@ -281,11 +280,14 @@ def test_simulation_call_scanner_finds_both_spellings():
         [(1, "simulate_profile"), (2, "sweep")]
 
 
-def test_figure_modules_run_no_simulation():
+def test_book_support_runs_no_simulation():
+    # figures, ledger, explorers and audio read the named cases of
+    # clarinet_core.experiments.cases (one computation, cached)
+    modules = sorted((PACKAGE / "book").rglob("*.py"))
+    assert PACKAGE / "book" / "figures" / "static.py" in modules     # the scan is not vacuous
     offenders = {}
-    for path in sorted((PACKAGE / "figures").glob("*.py")):
-        calls = [(n, c) for n, c in _simulation_calls(path.read_text(encoding="utf-8"))
-                 if (path.name, c) not in _ALLOWED]
+    for path in modules:
+        calls = _simulation_calls(path.read_text(encoding="utf-8"))
         if calls:
-            offenders[path.name] = calls
+            offenders[path.relative_to(PACKAGE).as_posix()] = calls
     assert offenders == {}, f"simulations belong in clarinet_core.experiments.cases: {offenders}"

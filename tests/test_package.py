@@ -80,10 +80,18 @@ def test_version_falls_back_when_the_package_is_not_installed(monkeypatch):
     def not_found(name):
         raise importlib.metadata.PackageNotFoundError(name)
     monkeypatch.setattr(importlib.metadata, "version", not_found)
-    ns = {"__name__": "clarinet_core_copy", "__package__": "clarinet_core",
-          "__file__": str(INIT)}
-    exec(compile(INIT.read_text(), str(INIT), "exec"), ns)
+    version_py = INIT.parent / "_version.py"      # the version's one source
+    ns = {"__name__": "clarinet_core_version_copy", "__package__": "clarinet_core",
+          "__file__": str(version_py)}
+    exec(compile(version_py.read_text(), str(version_py), "exec"), ns)
     assert ns["__version__"] == "0+unknown"
+
+
+def test_the_package_and_the_cache_directory_read_one_version():
+    from clarinet_core import _version
+    from clarinet_core.experiments import paths
+    assert cc.__version__ is _version.__version__
+    assert paths.__version__ is _version.__version__
 
 
 def test_importing_the_core_imports_no_plotting_or_notebook_library():

@@ -16,10 +16,9 @@ import math
 
 import numpy as np
 
+from clarinet_core.experiments import cases as X
 from clarinet_core.numerics.arith import check_lam, check_positive
 from clarinet_core.book.fmt import number
-from clarinet_core.model.profiles import interruption_index
-from clarinet_core.model.simulation import simulate
 
 __all__ = ["LENGTH_M", "SOUND_SPEED", "round_trip_time", "pressure_signal",
            "render_pressure", "LabelledAudio", "audio_player", "attack_audio",
@@ -134,12 +133,11 @@ def attack_audio(zeta=0.5, eps=0.01, gamma0=1e-4, x0=0.5, gamma_M=0.6, sigma=0.0
 
     The ramp of Eq. (22) of the article followed by ``n_plateau`` iterations at γ_M
     (each iteration lasts τ = 3.38 ms: l = 0.58 m, c = 343 m/s), simulated
-    by :func:`clarinet_core.simulate`.  Extra keyword arguments (from an
-    explorer) are ignored.
+    by :func:`clarinet_core.experiments.cases.article.attack_run`.  Extra keyword
+    arguments (from an explorer) are ignored.
     """
-    M = interruption_index(eps, gamma0, gamma_M)
-    _, x = simulate(zeta, eps, gamma0, x0, M + int(n_plateau), gamma_M=gamma_M, sigma=sigma,
-                    digits=digits, seed=seed)
+    x = X.attack_run(zeta=zeta, eps=eps, gamma0=gamma0, x0=x0, gamma_M=gamma_M, sigma=sigma,
+                     digits=digits, n_plateau=int(n_plateau), seed=seed)
     noise = f", noise σ = {number(sigma)}" if sigma else ""
     precision = f"{digits} digits" if digits else "float64"
     label = (f"Sound of the attack: ramp at ε = {number(eps)} from γ₀ = {number(gamma0)} "

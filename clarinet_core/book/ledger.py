@@ -13,7 +13,8 @@ import numpy as np
 from clarinet_core.book.article import BRANCHES, branch_name, relabel
 from clarinet_core.book.claims import (CONSISTENCY, DIFFERS, FROM_DATA, KIND_MEASURED,
                                        MEASURED, NOT_CHECKABLE, REPRODUCED,
-                                       REPRODUCTION, kind_counts, summary_counts)
+                                       REPRODUCTION, TOLERANCES, kind_counts,
+                                       summary_counts)
 
 __all__ = ["fmt", "claims_markdown", "claims_html", "tolerance_html", "computed_text",
            "tolerance_text", "verdict_text", "VERDICT_ORDER", "MAIN_MESSAGE", "main_message_sentence",
@@ -99,7 +100,6 @@ def computed_text(c):
 
 def tolerance_text(c_or_t):
     """A row's (or a table entry's) tolerance with its unit."""
-    from clarinet_core.book.claims import TOLERANCES
     if hasattr(c_or_t, "tolerance"):
         v, unit = c_or_t.tolerance, TOLERANCES[c_or_t.id].unit
     else:
@@ -168,7 +168,6 @@ def tolerance_html(claims):
     order of the ids.  The entries come from :data:`clarinet_core.book.claims.TOLERANCES`,
     fixed before the comparisons; ``claims`` gives the rows to show (and the
     tolerances computed from the data, :data:`~clarinet_core.book.claims.FROM_DATA`)."""
-    from clarinet_core.book.claims import TOLERANCES
     head = ("id", "kind", "tolerance", "basis")
     rows = [_STYLE, "<table class='claims-table'>",
             "<thead><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr></thead><tbody>"]

@@ -26,6 +26,8 @@ from __future__ import annotations
 
 import os
 
+from clarinet_core._version import __version__
+
 __all__ = ["CACHE_ENV", "cache_root"]
 
 #: Environment variable that overrides the cache directory.
@@ -41,8 +43,9 @@ def cache_root():
     env = os.environ.get(CACHE_ENV)
     if env:
         return os.path.expanduser(env)
+    # imported on use: a cache directory given by the environment needs no
+    # platformdirs (a third-party module, not one of this package)
     import platformdirs
 
-    from clarinet_core import __version__
     return platformdirs.user_cache_dir("clarinet_core", appauthor=False,
                                        version=__version__)

@@ -78,6 +78,8 @@ from pathlib import Path
 
 import numpy as np
 
+from clarinet_core.experiments.paths import cache_root
+
 __all__ = ["grid_points", "point_seed", "sweep", "SweepResult", "SweepError",
            "load_store", "as_executor", "cache_dir"]
 
@@ -935,5 +937,4 @@ def sweep(func, axes, fixed=None, executor=None, seed=0, pass_seed=True,
 # --------------------------------------------------------------------------
 def cache_dir():
     """:func:`clarinet_core.experiments.paths.cache_root`: ``$CLARINET_CACHE_DIR``, else the user cache directory."""
-    from clarinet_core.experiments.paths import cache_root
     return cache_root()

@@ -52,7 +52,7 @@ from clarinet_core.book.claims.appendix import (eq16_vs_eq18, phi2_printed_vs_se
 CLAIM_FUNCTIONS = list(registry("article").values())
 
 # The rows of the chapters beyond the article register themselves on import
-# (part "beyond"); their modules import heavy machinery only when a row is computed.
+# (part "beyond"); their cases are computed when a row is, by the experiments layer.
 from clarinet_core.book.claims import attacks as claims_attacks
 from clarinet_core.book.claims import losses as claims_losses
 from clarinet_core.book.claims import timedomain as claims_timedomain

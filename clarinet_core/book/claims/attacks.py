@@ -10,8 +10,6 @@ map); A03 and A06 only measure.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 import clarinet_core as cc
@@ -86,9 +84,8 @@ def claim_closing_200():
 @whole_claim("A04", S_ATT)
 def claim_growth_from_gamma_st():
     """Seeded with the simulated :math:`|w|` at γ_st, the integral form predicts the growth."""
-    from clarinet_core.book.figures.attacks_figs import prediction_errors
     r = _closing()[200]
-    e = prediction_errors(X.attack_comparison(**X.case("attack_comparison")))["exponential"]
+    e = X.prediction_errors(X.attack_comparison(**X.case("attack_comparison")))["exponential"]
     d = r["onset_pred_st"] - r["onset_sim"]
     tol = tolerance("A04")
     return Claim("A04", S_ATT, "Seeded with the simulated |w| at γ_st (measured against the "
@@ -106,16 +103,9 @@ def claim_growth_from_gamma_st():
 
 def _onset_12_with_sigma(factor):
     """Predicted onset γ of the 12-digit closing case with σ_eff = factor · a."""
-    from clarinet_core.book.figures.attacks_figs import CLOSING_CASE as c
-    N = int(6 * c["tau"])
-    if factor >= 1:
-        g = at.exponential_attack(c["gamma_M"], c["tau"], N, digits=12)
-        s = math.sqrt(max(factor ** 2 - 1, 0.0)) * 1e-12      # hypot(s, a) = factor · a
-        p = at.predict_profile(c["zeta"], g, c["x0"], sigma=s, digits=12, noise_on="x")
-    else:                              # a / 10: the model of one more digit
-        g = at.exponential_attack(c["gamma_M"], c["tau"], N, digits=13)
-        p = at.predict_profile(c["zeta"], g, c["x0"], digits=13)
-    return p.gamma_onset
+    c = X.case("closing_numbers")
+    return X.closing_onset_with_sigma(factor, zeta=c["zeta"], gamma_M=c["gamma_M"],
+                                      tau=c["tau"], x0=c["x0"])
 
 
 @whole_claim("A05", S_ATT)

@@ -28,7 +28,6 @@ from clarinet_core.theory.fixed_point import (beta, dG_fixed, fixed_point,
                                               gamma_beating, gamma_extinction, gamma_ss,
                                               gamma_st, gamma_st_small_loss, lam_min)
 from clarinet_core.theory.invariant import series_residual
-from clarinet_core.theory.recipe import simulated_onset
 from clarinet_core.theory.threshold import dynamic_threshold
 
 __all__ = ["LOSS_CLAIM_FUNCTIONS", "all_loss_claims", "onset_table"] + [
@@ -316,7 +315,7 @@ def claim_onset_200_digits():
         if math.isfinite(r["gamma_dt"]):
             continue
         lw = log_w_min(0.5, 1e-3, 0.0, 1.0, lam=r["lam"]) / math.log(10)
-        _, g100 = simulated_onset(0.5, 1e-3, 0.0, lam=r["lam"], digits=100).as_tuple()
+        _, g100 = X.lossy_onset(0.5, 1e-3, 0.0, lam=r["lam"], digits=100)
         caveat += (f". λ = {r['lam']:g}: the noiseless envelope falls to 10^{lw:.1f} of its start, "
                    "so 'no onset' needs a precision floor below that: it holds at 200 digits; at "
                    "100 digits the run starts at γ = "
@@ -339,7 +338,7 @@ def claim_onset_finite_precision():
     for la in (1.0, 0.95):
         for d in (12, 45):
             th = dynamic_threshold(0.5, 1e-3, 0.0, lam=la, digits=d)
-            n, g = simulated_onset(0.5, 1e-3, 0.0, lam=la, digits=d).as_tuple()
+            n, g = X.lossy_onset(0.5, 1e-3, 0.0, lam=la, digits=d)
             res[(la, d)] = (th, g)
     worst = max(abs(t - g) for t, g in res.values())
     tol = tolerance("L12")

@@ -21,7 +21,8 @@ Modules, by what they show (and the article's figures they redraw):
 * :mod:`.noise` — noisy envelopes √A/√B, noisy ramp (Fig. sim-noise),
   ensemble spread;
 * :mod:`.prediction` — the recipe's flowchart (Fig. algo) and envelope;
-* :mod:`.interruption` — interrupted ramps (Figs. sim06, sim09), transient
+* :mod:`.interruption` — interrupted ramps (Figs. sim06, sim09) and the README's
+  figure (:func:`~.interruption.save_readme_figure`), transient
   after an interruption vs ε;
 * :mod:`.series` — perturbation terms (Fig. icterms), term sizes.
 """
@@ -32,21 +33,3 @@ MODULES = ("static", "envelopes", "noise", "prediction", "interruption", "series
 #: modules of the chapters beyond the article that have explorers (benchmarked too)
 BEYOND_MODULES = ("losses_figs", "attacks_figs", "timedomain_figs")
 
-
-def save_readme_figure(path="docs/readme_figure.png", dpi=90):
-    """Draw the README's figure (Fig. sim09 of the article, with the invariant
-    curve to working precision) and save it to ``path``.
-
-    Regenerate with ``make readme-figure``.
-    """
-    import os
-
-    import matplotlib.pyplot as plt
-
-    from clarinet_core.book.figures.interruption import fig_interruption_near
-
-    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
-    fig = fig_interruption_near()
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
-    return path

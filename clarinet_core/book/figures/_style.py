@@ -23,6 +23,7 @@ matplotlib.use(matplotlib.get_backend())  # keep inline backend in notebooks
 import matplotlib.pyplot as plt
 import numpy as np
 
+from clarinet_core.book.article import relabel
 from clarinet_core.book.images import PX_PER_INCH, compact_png
 
 __all__ = ["COLORS", "new_figure", "axes_for", "make_figure", "illegible_texts",
@@ -232,7 +233,6 @@ def make_figure(data, plot, label):
         :class:`!matplotlib.figure.Figure`; ``.data``, ``.plot`` and
         ``.label`` hold the parts (an explorer can call them separately).
     """
-    from clarinet_core.book.article import relabel
     label = relabel(label)
 
     @functools.wraps(data)

@@ -23,12 +23,15 @@ import numpy as np
 import clarinet_core as cc
 from clarinet_core.theory import attacks as at
 from clarinet_core.experiments import cases as X
+# the measured errors of a comparison are computed with the case (the ledger
+# reads them there too, without the plotting library); the chapter calls them
+# by this module's name
+from clarinet_core.experiments.cases.attacks import prediction_errors  # noqa: F401
 from clarinet_core.book.figures._style import COLORS, axes_for, make_figure, new_figure
 
 __all__ = ["profiles_data", "plot_profiles", "attack_comparison", "plot_attack_comparison",
            "lossy_attack", "plot_lossy_attack", "threshold_vs_tau",
            "plot_threshold_vs_tau", "attack_explorer_data", "plot_attack_explorer", "fig_attack_explorer",
-           "prediction_errors",
            "N_REACH_FACTOR", "CLOSING_CASE", "closing_numbers", "BENCHMARK_CASES"]
 
 LN10 = math.log(10.0)
@@ -203,41 +206,6 @@ def plot_attack_comparison(data, ax=None):
     ax[1].set_ylabel("log10 $|w_n|$")
     ax[1].legend(loc="lower left", fontsize=8, ncol=2)
     return fig, ax
-
-
-def prediction_errors(data):
-    """Measured errors of the prediction in one :func:`attack_comparison` case.
-
-    Returns
-    -------
-    dict per profile: onset error (predicted - simulated, iterations, for the
-    article's N_lin start and for the start at γ_st), and the largest
-    :math:`|log10 w_pred - log10 w_sim|` between N_lin (or γ_st) and 3 iterations
-    before the simulated onset (the range where the article says the linear
-    theory holds).
-    """
-    out = {}
-    for key in ("exponential", "ramp"):
-        d = data[key]
-        on = d["onset_sim"]
-        rng = slice(d["N_lin"], (on - 3) if on else d["w"].size)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            lw = np.log10(d["w"][rng])
-            err = np.abs(d["log10_pred"][rng] - lw)
-            rng_st = slice(d["n_st"] + 1, (on - 3) if on else d["w"].size)
-            err_st = np.abs(d["log10_pred_st"][rng_st] - np.log10(d["w"][rng_st]))
-        err = err[np.isfinite(err)]
-        err_st = err_st[np.isfinite(err_st)]
-        out[key] = dict(onset_sim=on, onset_pred=d["onset_pred"],
-                        onset_pred_st=d["onset_pred_st"],
-                        onset_error=None if on is None or d["onset_pred"] is None
-                        else d["onset_pred"] - on,
-                        onset_error_st=None if on is None or d["onset_pred_st"] is None
-                        else d["onset_pred_st"] - on,
-                        max_log10_error=float(err.max()) if err.size else math.nan,
-                        median_log10_error=float(np.median(err)) if err.size else math.nan,
-                        max_log10_error_st=float(err_st.max()) if err_st.size else math.nan)
-    return out
 
 
 def threshold_vs_tau(taus=(30, 50, 80, 120, 200, 300, 500, 800), zeta=0.5,

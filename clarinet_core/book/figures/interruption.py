@@ -15,6 +15,9 @@ and :func:`clarinet_core.experiments.cases.transient_vs_eps` (computed once).
 """
 from __future__ import annotations
 
+import os
+
+import matplotlib.pyplot as plt
 import numpy as np
 
 from clarinet_core.experiments import cases as X
@@ -24,7 +27,8 @@ __all__ = ["interrupted_ramp_data", "plot_interrupted_ramp", "fig_interrupted_ra
            "interruption_below_data", "fig_interruption_below",
            "interruption_near_data", "fig_interruption_near",
            "transient_after_interruption_data", "plot_transient_after_interruption",
-           "fig_transient_after_interruption", "PRED_CLIP", "BENCHMARK_CASES"]
+           "fig_transient_after_interruption", "save_readme_figure", "PRED_CLIP",
+           "BENCHMARK_CASES"]
 
 #: log10 amplitude above which the (linear) prediction is not drawn
 PRED_CLIP = 0.0
@@ -199,3 +203,16 @@ BENCHMARK_CASES = [
     ("Transient vs ε (explorer default)", fig_transient_after_interruption,
      {"gamma_M": 0.5}, "simulation"),
 ]
+
+
+def save_readme_figure(path="docs/readme_figure.png", dpi=90):
+    """Draw the README's figure (Fig. sim09 of the article, with the invariant
+    curve to working precision) and save it to ``path``.
+
+    Regenerate with ``make readme-figure``.
+    """
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    fig = fig_interruption_near()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path

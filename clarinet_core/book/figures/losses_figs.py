@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from clarinet_core.experiments import cases as X
-from clarinet_core.book.audio import attack_signal
+from clarinet_core.book.audio import attack_signal, audio_player
 from clarinet_core.book.fmt import number
 from clarinet_core.theory.envelope import I_tilde
 from clarinet_core.theory.fixed_point import gamma_st
@@ -248,7 +248,6 @@ def lossy_attack_audio(zeta=0.5, lam=0.95, eps=0.002, gamma0=0.0, x0=0.0, gamma_
     is played by :func:`clarinet_core.book.audio.audio_player`.  Float64 with a
     small noise σ on γ_n (a real player is never noiseless).
     """
-    from clarinet_core.book.audio import audio_player
     x = X.lossy_attack(zeta=zeta, lam=lam, eps=eps, gamma0=gamma0, x0=x0, gamma_M=gamma_M,
                        n_plateau=n_plateau, sigma=sigma, seed=seed)
     label = (f"Sound of the attack with losses, λ = {number(lam)}: ramp at ε = {number(eps)} "

@@ -139,7 +139,7 @@ def static_transients_data(gamma=0.42, zeta=0.5, w0s=(1e-2, 1e-5, 1e-10), n_iter
                            envelope_max=0.3):
     """Fig. figEDA:ExTrasCI1ArtRec1: ``x_n`` at constant γ for ``x_0 = x* + w_0``.
 
-    Iterates of ``cc.iterate_constant`` and the envelope
+    Iterates of :func:`clarinet_core.experiments.cases.article.static_transients` and the envelope
     ``x* ± w_0 |G'(x*)|^n`` of Eq. (6) of the article, kept while it stays below
     ``envelope_max`` (beyond, the linearisation is meaningless).
 
@@ -167,8 +167,7 @@ def static_transients_data(gamma=0.42, zeta=0.5, w0s=(1e-2, 1e-5, 1e-10), n_iter
     for w in w0s:
         if w == 0:
             raise ValueError("w0s: each w_0 must be non-zero")
-    xs = float(cc.fixed_point(gamma, zeta))
-    x = cc.iterate_constant(xs + np.array(w0s), gamma, zeta, int(n_iter))
+    xs, x = X.static_transients(float(gamma), float(zeta), w0s, int(n_iter))
     n = np.arange(x.shape[0])
     env = []
     for w in w0s:

@@ -57,4 +57,6 @@ __all__ = ["CASES", "case", "cached", "clear_cache", "precision_sigma",
            "N_REACH_FACTOR", "attack_envelope", "attack_comparison", "lossy_attack_comparison",
            "threshold_vs_tau",
            "closing_numbers", "noisy_attack", "atlas_axes", "threshold_atlas",
-           "openwind_run", "lossy_attack"]
+           "openwind_run", "lossy_attack",
+           "static_transients", "attack_run", "lossy_onset", "closing_onset_with_sigma",
+           "prediction_errors"]

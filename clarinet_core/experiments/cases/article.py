@@ -1,6 +1,7 @@
-"""The article's named simulations: ramps, interrupted ramps, the noise
-ensemble and the smaller experiments of §2–§6 and App. B.
+"""The article's named simulations: static transients, ramps, interrupted
+ramps, the noise ensemble and the smaller experiments of §2–§6 and App. B.
 
+``static_transients`` (Fig. figEDA:ExTrasCI1ArtRec1, iterates at constant γ),
 ``ramp_simulation`` and ``dynamic_thresholds`` (Figs. zoom1 and
 dyn_bif_digramArtRecNo; x_0 = 0 = x*(0) for these ramps from γ_0 = 0, which
 the article leaves unstated), ``static_bifurcation_grid`` (§2.3),
@@ -24,9 +25,9 @@ from clarinet_core.experiments.cache import cached
 from clarinet_core.experiments.cases.conventions import _floats, precision_sigma, run_thresholds
 from clarinet_core.experiments.cases.named import CASES
 from clarinet_core.model.profiles import interruption_index
-from clarinet_core.model.simulation import simulate, simulate_ensemble
+from clarinet_core.model.simulation import iterate_constant, simulate, simulate_ensemble
 from clarinet_core.theory.envelope import W_MACRO, log_w_min
-from clarinet_core.theory.fixed_point import dG_fixed, gamma_st, static_bifurcation
+from clarinet_core.theory.fixed_point import dG_fixed, fixed_point, gamma_st, static_bifurcation
 from clarinet_core.theory.invariant import invariant_curve_grid, perturbation_terms
 from clarinet_core.theory.recipe import (
     actual_envelope,
@@ -37,11 +38,11 @@ from clarinet_core.theory.recipe import (
 )
 from clarinet_core.theory.threshold import dynamic_threshold
 
-__all__ = ["ramp_simulation", "static_bifurcation_grid", "dynamic_thresholds",
+__all__ = ["static_transients", "ramp_simulation", "static_bifurcation_grid", "dynamic_thresholds",
            "interrupted_ramp", "sim06", "sim09", "interruption_below", "interruption_near",
            "noise_ensemble", "ensemble_threshold_stats", "transient_vs_eps", "n_lin_grid",
            "precision_vs_noise", "series_terms", "perturbation_terms_grid",
-           "accurate_reference_start", "first_term_below"]
+           "accurate_reference_start", "first_term_below", "attack_run"]
 
 
 # --------------------------------------------------------------------------
@@ -50,6 +51,20 @@ __all__ = ["ramp_simulation", "static_bifurcation_grid", "dynamic_thresholds",
 def _n_ramp(eps, gamma0):
     """Number of ramp steps keeping γ_n = γ_0 + nε below 1."""
     return int(math.floor((1.0 - gamma0) / eps * (1 - 1e-12))) - 1
+
+
+@cached
+def static_transients(gamma=0.42, zeta=0.5, w0s=(1e-2, 1e-5, 1e-10), n_iter=160):
+    """Iterates at constant γ from ``x_0 = x*(γ) + w_0`` (§2.2, Fig.
+    figEDA:ExTrasCI1ArtRec1): :func:`clarinet_core.iterate_constant`, float64.
+
+    Returns
+    -------
+    (x_star, x) : float, ndarray (n_iter + 1, len(w0s))
+        The fixed point and the iterates (one column per w_0).
+    """
+    xs = float(fixed_point(gamma, zeta))
+    return xs, iterate_constant(xs + np.array(w0s, float), gamma, zeta, int(n_iter))
 
 
 @cached
@@ -378,3 +393,21 @@ def first_term_below(gammas=(0.9, 0.7, 0.5, 0.34), zeta=0.5, eps=1e-3, log_level
         idx = np.nonzero(size < log_level)[0]
         first.append(int(idx[0]) if idx.size else None)
     return dict(gamma=tuple(g.tolist()), first=tuple(first), log_level=log_level)
+
+
+@cached
+def attack_run(zeta=0.5, eps=0.01, gamma0=1e-4, x0=0.5, gamma_M=0.6, sigma=0.0, digits=60,
+               n_plateau=450, seed=1):
+    """The attack that the book plays (:func:`clarinet_core.book.audio.attack_audio`):
+    the ramp of Eq. (22) of the article to γ_M, then ``n_plateau`` iterations at γ_M.
+
+    Returns
+    -------
+    ndarray
+        x_n, n = 0 … M + n_plateau (:func:`clarinet_core.simulate` at ``digits``
+        digits, None: float64; noise σ on γ with ``seed``).
+    """
+    M = interruption_index(eps, gamma0, gamma_M)
+    _, x = simulate(zeta, eps, gamma0, x0, M + int(n_plateau), gamma_M=gamma_M, sigma=sigma,
+                    digits=digits, seed=seed)
+    return x

@@ -12,6 +12,8 @@ minutes).  Read by :mod:`clarinet_core.book.figures.attacks_figs` and
 """
 from __future__ import annotations
 
+import math
+
 import gmpy2
 import numpy as np
 
@@ -22,7 +24,8 @@ from clarinet_core.theory import attacks as _at
 from clarinet_core.theory.fixed_point import fixed_point, gamma_st
 
 __all__ = ["N_REACH_FACTOR", "attack_envelope", "attack_comparison", "lossy_attack_comparison",
-           "threshold_vs_tau", "closing_numbers", "noisy_attack"]
+           "threshold_vs_tau", "closing_numbers", "closing_onset_with_sigma",
+           "noisy_attack", "prediction_errors"]
 
 # --------------------------------------------------------------------------
 # beyond the article (3): realistic attacks and the threshold atlas
@@ -212,3 +215,68 @@ def noisy_attack(tau=300.0, gamma_M=0.8, zeta=0.5, sigma=1e-6, x0=0.0, seed=1,
     return {"n": np.arange(N + 1), "gamma": g, "x": x, "x_star": fixed_point(g, zeta),
             "w": w, "log10_pred": p.log10_w, "n_dt": p.n_dt, "gamma_dt": p.gamma_dt,
             "onset": _at.onset_index(x)}
+
+
+@cached
+def closing_onset_with_sigma(factor, zeta=0.5, gamma_M=0.8, tau=300.0, x0=0.0):
+    """Predicted onset γ of the 12-digit closing case (``CASES["closing_numbers"]``)
+    with the noise level σ_eff = ``factor`` · a, a = 1e-12 (ledger row A05: how far
+    the prediction moves when σ = a models the rounding only to an order of
+    magnitude).
+
+    Parameters
+    ----------
+    factor : float
+        σ_eff / a: >= 1 adds a noise σ on x with hypot(σ, a) = factor · a;
+        below 1, the prediction at 13 digits (the model of one more digit, a / 10).
+
+    Returns
+    -------
+    float or None
+        The predicted onset γ (``gamma_onset`` of
+        :func:`clarinet_core.theory.attacks.predict_profile`; None if never).
+    """
+    N = int(6 * tau)
+    if factor >= 1:
+        g = _at.exponential_attack(gamma_M, tau, N, digits=12)
+        s = math.sqrt(max(factor ** 2 - 1, 0.0)) * 1e-12      # hypot(s, a) = factor · a
+        p = _at.predict_profile(zeta, g, x0, sigma=s, digits=12, noise_on="x")
+    else:
+        g = _at.exponential_attack(gamma_M, tau, N, digits=13)
+        p = _at.predict_profile(zeta, g, x0, digits=13)
+    return p.gamma_onset
+
+
+def prediction_errors(data):
+    """Measured errors of the prediction in one :func:`attack_comparison` result.
+
+    Returns
+    -------
+    dict per profile: onset error (predicted - simulated, iterations, for the
+    article's N_lin start and for the start at γ_st), and the largest
+    :math:`|log10 w_pred - log10 w_sim|` between N_lin (or γ_st) and 3 iterations
+    before the simulated onset (the range where the article says the linear
+    theory holds).
+    """
+    out = {}
+    for key in ("exponential", "ramp"):
+        d = data[key]
+        on = d["onset_sim"]
+        rng = slice(d["N_lin"], (on - 3) if on else d["w"].size)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lw = np.log10(d["w"][rng])
+            err = np.abs(d["log10_pred"][rng] - lw)
+            rng_st = slice(d["n_st"] + 1, (on - 3) if on else d["w"].size)
+            err_st = np.abs(d["log10_pred_st"][rng_st] - np.log10(d["w"][rng_st]))
+        err = err[np.isfinite(err)]
+        err_st = err_st[np.isfinite(err_st)]
+        out[key] = dict(onset_sim=on, onset_pred=d["onset_pred"],
+                        onset_pred_st=d["onset_pred_st"],
+                        onset_error=None if on is None or d["onset_pred"] is None
+                        else d["onset_pred"] - on,
+                        onset_error_st=None if on is None or d["onset_pred_st"] is None
+                        else d["onset_pred_st"] - on,
+                        max_log10_error=float(err.max()) if err.size else math.nan,
+                        median_log10_error=float(np.median(err)) if err.size else math.nan,
+                        max_log10_error_st=float(err_st.max()) if err_st.size else math.nan)
+    return out

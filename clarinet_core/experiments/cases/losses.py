@@ -37,7 +37,8 @@ from clarinet_core.theory.threshold import dynamic_threshold
 
 __all__ = ["lossy_gamma_st", "lossy_I_tilde", "lossy_dyn_bif", "lossy_interrupted_ramp",
            "lossy_sim06", "lossy_sim09", "lossy_gamma_dt", "lossy_static_diagram",
-           "lossy_onset_table", "lossy_attack"]
+           "lossy_onset_table", "lossy_attack",
+           "lossy_onset"]
 
 
 # ==========================================================================
@@ -241,3 +242,17 @@ def lossy_onset_table(zeta=0.5, eps=1e-3, gamma0=0.0, lams=(1.0, 0.98, 0.95, 0.9
         rows.append(dict(lam=la, gamma_st=gamma_st(zeta, lam=la), gamma_dt=gdt,
                          n_onset=n, gamma_onset=math.nan if g is None else g))
     return tuple(rows)
+
+
+@cached
+def lossy_onset(zeta=0.5, eps=1e-3, gamma0=0.0, lam=0.95, digits=45):
+    """The onset of one simulated ramp with losses (ledger rows L11 and L12):
+    :func:`clarinet_core.simulated_onset` (first n > 10 with
+    :math:`|x_n - x_{n-1}|` > 0.01, x_0 = 0) at ``digits`` digits.
+
+    Returns
+    -------
+    (n, gamma) : (int, float) or (None, None)
+        The onset iteration and γ_n, None where there is none below γ = 1.
+    """
+    return simulated_onset(zeta, eps, gamma0, lam=lam, digits=digits).as_tuple()
