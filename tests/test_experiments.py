@@ -264,3 +264,70 @@ def test_lossy_sim09_is_the_figure_and_ledger_L13_computation():
     d = LF.interrupted_data(0.5, 0.95, 0.005, 1e-4, 0.5, 0.9, 60, 0.0)
     assert X.lossy_sim09() is d
     assert not d["act"]["w"].flags.writeable
+
+
+# --------------------------------------------------------------------------
+# the subpackage: one module per concept, every name re-exported
+# --------------------------------------------------------------------------
+_MODULES = ("named", "conventions", "article", "losses", "attacks", "atlas",
+            "openwind_comparison", "mesh")
+
+
+def test_cases_reexports_every_name_of_its_modules():
+    import importlib
+    names = set()
+    for m in _MODULES:
+        mod = importlib.import_module(f"clarinet_core.experiments.cases.{m}")
+        for n in mod.__all__:
+            assert getattr(X, n) is getattr(mod, n), f"{m}.{n}"
+        names |= set(mod.__all__)
+    # and the cache's two names with W_MACRO, re-exported as before the split
+    assert set(X.__all__) == names | {"cached", "clear_cache", "W_MACRO"}
+
+
+def test_each_name_is_defined_in_one_module():
+    import importlib
+    seen = {}
+    for m in _MODULES:
+        for n in importlib.import_module(f"clarinet_core.experiments.cases.{m}").__all__:
+            assert n not in seen, f"{n} in {seen.get(n)} and {m}"
+            seen[n] = m
+
+
+# --------------------------------------------------------------------------
+# the computations that the book support reads instead of simulating
+# --------------------------------------------------------------------------
+def test_static_transients_iterate_from_the_fixed_point_plus_w0():
+    # Fig. figEDA:ExTrasCI1ArtRec1: x_0 = x*(γ) + w_0, then x_n = G(x_{n-1}) at constant γ
+    xs, x = X.static_transients(0.42, 0.5, (1e-2, 1e-5), 20)
+    assert xs == float(cc.fixed_point(0.42, 0.5))
+    np.testing.assert_array_equal(x, cc.iterate_constant(xs + np.array([1e-2, 1e-5]), 0.42,
+                                                         0.5, 20))
+
+
+def test_attack_run_is_the_ramp_then_the_plateau():
+    # Eq. (22) of the article to γ_M at M = interruption_index, then n_plateau iterations
+    x = X.attack_run(eps=0.01, gamma_M=0.6, digits=None, n_plateau=30)
+    M = cc.interruption_index(0.01, 1e-4, 0.6)
+    _, ref = cc.simulate(0.5, 0.01, 1e-4, 0.5, M + 30, gamma_M=0.6)
+    np.testing.assert_array_equal(np.asarray(x, float), np.asarray(ref, float))
+
+
+def test_lossy_onset_is_the_simulated_onset():
+    # ledger row L12's call: simulated_onset at 12 digits, λ = 0.95
+    assert X.lossy_onset(0.5, 1e-3, 0.0, lam=0.95, digits=12) == \
+        cc.simulated_onset(0.5, 1e-3, 0.0, lam=0.95, digits=12).as_tuple()
+
+
+def test_closing_onset_at_sigma_a_is_the_prediction_at_12_digits():
+    # factor 1: σ_eff = a = 1e-12 (hypot(0, a) = a), the 12-digit prediction itself
+    from clarinet_core.theory import attacks as at
+    c = X.case("closing_numbers")
+    g = at.exponential_attack(c["gamma_M"], c["tau"], int(6 * c["tau"]), digits=12)
+    p = at.predict_profile(c["zeta"], g, c["x0"], sigma=0.0, digits=12, noise_on="x")
+    assert X.closing_onset_with_sigma(1.0) == p.gamma_onset
+
+
+def test_attack_figures_read_the_prediction_errors_of_the_cases():
+    from clarinet_core.book.figures import attacks_figs as af
+    assert af.prediction_errors is X.prediction_errors
