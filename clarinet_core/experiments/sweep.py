@@ -78,6 +78,8 @@ from pathlib import Path
 
 import numpy as np
 
+# paths reads only os and the package's version (clarinet_core/_version.py): the
+# worker processes, which import this module, load nothing more with it
 from clarinet_core.experiments.paths import cache_root
 
 __all__ = ["grid_points", "point_seed", "sweep", "SweepResult", "SweepError",

@@ -24,7 +24,7 @@ def openwind_converged(conv, eps, tol, sequence=MESH_SEQUENCE):
     Parameters
     ----------
     conv : dict
-        :func:`openwind_convergence`.
+        :func:`~clarinet_core.experiments.cases.openwind_comparison.openwind_convergence`.
     eps : float
     tol : float
         The row's tolerance.
