@@ -46,7 +46,7 @@ __all__ = ["static_transients", "ramp_simulation", "static_bifurcation_grid", "d
 
 
 # --------------------------------------------------------------------------
-# ramps and the static diagram
+# static transients, ramps and the static diagram
 # --------------------------------------------------------------------------
 def _n_ramp(eps, gamma0):
     """Number of ramp steps keeping γ_n = γ_0 + nε below 1."""
@@ -395,6 +395,9 @@ def first_term_below(gammas=(0.9, 0.7, 0.5, 0.34), zeta=0.5, eps=1e-3, log_level
     return dict(gamma=tuple(g.tolist()), first=tuple(first), log_level=log_level)
 
 
+# --------------------------------------------------------------------------
+# the attack that the book plays
+# --------------------------------------------------------------------------
 @cached
 def attack_run(zeta=0.5, eps=0.01, gamma0=1e-4, x0=0.5, gamma_M=0.6, sigma=0.0, digits=60,
                n_plateau=450, seed=1):

@@ -27,11 +27,6 @@ __all__ = ["N_REACH_FACTOR", "attack_envelope", "attack_comparison", "lossy_atta
            "threshold_vs_tau", "closing_numbers", "closing_onset_with_sigma",
            "noisy_attack", "prediction_errors"]
 
-# --------------------------------------------------------------------------
-# beyond the article (3): realistic attacks and the threshold atlas
-# (their figures: clarinet_core.book.figures.attacks_figs and atlas_figs; stored
-# on disk, each takes minutes)
-# --------------------------------------------------------------------------
 #: the comparison ramp reaches γ_M at n = N_REACH_FACTOR τ (95 % of the rise of
 #: the exponential: 1 - e^{-3} = 0.950)
 N_REACH_FACTOR = 3

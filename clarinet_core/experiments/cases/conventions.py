@@ -17,9 +17,6 @@ from clarinet_core.theory.recipe import observed_threshold
 __all__ = ["precision_sigma", "run_thresholds"]
 
 
-# --------------------------------------------------------------------------
-# conventions
-# --------------------------------------------------------------------------
 def precision_sigma(digits):
     """The noise level σ = a = 10**-digits that a precision of ``digits`` acts as (§3.3)."""
     return 10.0 ** (-int(digits))

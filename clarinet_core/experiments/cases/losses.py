@@ -41,11 +41,6 @@ __all__ = ["lossy_gamma_st", "lossy_I_tilde", "lossy_dyn_bif", "lossy_interrupte
            "lossy_onset"]
 
 
-# ==========================================================================
-# beyond the article (1): frequency-independent losses (chapter "losses").
-# Defaults: the article's cases with a loss factor λ (the
-# chapter's choice, λ = 0.95 unless said), CASES["lossy_*"].
-# ==========================================================================
 @cached
 def lossy_gamma_st(zetas=(0.2, 0.35, 0.5, 0.8), n=120):
     """γ_st(ζ, λ) (Eq. :eq:`eq-losses-st`), its small-loss expansion and γ_ss, on λ grids.

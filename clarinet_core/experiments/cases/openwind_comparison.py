@@ -32,11 +32,6 @@ __all__ = ["openwind_mesh", "openwind_map_reference", "openwind_convergence",
            "openwind_lossy_map_reference", "openwind_bore_lossy", "openwind_run"]
 
 
-# ==========================================================================
-# beyond the article (2): the map against openwind (chapter "The map and a
-# real simulator").  openwind's raw output is stored on disk by
-# :func:`clarinet_core.experiments.openwind.openwind_raw`; these cases assemble the runs.
-# ==========================================================================
 @cached
 def openwind_run(params):
     """One openwind run (:func:`clarinet_core.experiments.openwind.run`), kept in memory.
