@@ -507,6 +507,26 @@ def bench_sliders():
                     extra = f", one slider step away (data recomputed) {(time.perf_counter() - t0) * 1e3:.0f} ms"
                 except (ValueError, TypeError):
                     pass
+            back = _one_step(kwargs, -1)
+            if back is not None:
+                # as the explorer does: the neighbour's data computed in the
+                # background while the reader looks at the picture, then the step
+                try:
+                    lf.png(**kwargs)
+                    t0 = time.perf_counter()
+                    thread = lf.prefetch([back])
+                    if thread is not None:
+                        thread.join()
+                    pre = time.perf_counter() - t0
+                    t0 = time.perf_counter()
+                    lf.png(**back)
+                    took = time.perf_counter() - t0
+                    ok = "OK" if took <= target else "SLOW"
+                    print(f"  {name + ' [' + kind + '] step':<50s}{took * 1e3:9.1f} ms   "
+                          f"after the neighbour's data in the background ({pre * 1e3:.0f} ms); "
+                          f"target <= {target * 1e3:.0f} ms: {ok}", flush=True)
+                except (ValueError, TypeError):
+                    pass
             print(f"    warm: data {parts['data'] * 1e3:.1f} ms, drawing {parts['plot'] * 1e3:.1f} ms, "
                   f"png {parts['png'] * 1e3:.1f} ms (CPU {warm[1] * 1e3:.0f} ms); initial picture "
                   f"{initial[0] * 1e3:.0f} ms{extra}")
@@ -520,15 +540,17 @@ def _timed_png(lf, kwargs):
     return time.perf_counter() - t0, time.process_time() - c0, dict(lf.timings)
 
 
-def _one_step(kwargs):
-    """The parameters with the first numeric one moved by about one slider step."""
+def _one_step(kwargs, direction=1):
+    """The parameters with the first numeric one moved by about one slider step
+    (``direction`` 1 up, -1 down)."""
     for k, v in kwargs.items():
         if isinstance(v, bool):
             continue
         if isinstance(v, int):
-            return {**kwargs, k: v + 5}
+            return {**kwargs, k: v + 5 * direction}
         if isinstance(v, float):
-            return {**kwargs, k: v * 1.05 if k in ("eps", "sigma") else round(v + 0.01, 6)}
+            return {**kwargs, k: v * 1.05 ** direction if k in ("eps", "sigma")
+                    else round(v + 0.01 * direction, 6)}
     return None
 
 
