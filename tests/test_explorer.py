@@ -73,3 +73,35 @@ def test_explorer_caption_is_first_with_its_class():
     box = explorer(fig_reed_and_map, {"zetas": zeta_slider(0.5)}, caption="Move ζ.")
     assert "explorer-caption" in box.children[0]._dom_classes
     assert box.children[0].value.startswith("Move ζ.<br><small class='cc-moves'>")
+
+
+_CALLS = []
+
+
+def _counted(a=5):
+    _CALLS.append(a)
+    return {"a": a}
+
+
+def _plot_a(data, ax=None):
+    from clarinet_core.book.figures import axes_for
+    fig, axes = axes_for(ax, 1, 1, width=2, height=2)
+    axes.plot([0, 1], [0, data["a"]])
+    return fig, axes
+
+
+def test_a_slider_move_computes_the_next_steps_in_the_background():
+    import time
+    import ipywidgets as widgets
+    from clarinet_core.book.figures import make_figure
+
+    _CALLS.clear()
+    s = widgets.IntSlider(value=5, min=0, max=10, step=1)
+    ex.explorer(make_figure(_counted, _plot_a, "toy"), {"a": s})
+    assert _CALLS == [5]                 # running the notebook: no prefetch
+    s.value = 6
+    deadline = time.monotonic() + 10
+    while 7 not in _CALLS and time.monotonic() < deadline:
+        time.sleep(0.01)
+    # moved up: 7 is computed next; 5 was kept, so it is not computed again
+    assert _CALLS[:3] == [5, 6, 7]

@@ -117,10 +117,11 @@ def explorer(fig_func, sliders, fixed=None, dpi=None, extra=None, vary=None, cap
         try:
             t0 = time.perf_counter()
             png = figure.png(**fixed, **values)
-            # the next step of any slider: its data computed while the reader looks
-            moved = None if change is None else (keyword_of.get(id(change["owner"])),
-                                                 change["old"])
-            figure.prefetch(live.neighbours(sliders, {**fixed, **values}, moved))
+            # once the reader moves a slider, the next step of every slider: its
+            # data computed while the reader looks (not while the notebook runs)
+            if change is not None:
+                moved = (keyword_of.get(id(change["owner"])), change["old"])
+                figure.prefetch(live.neighbours(sliders, {**fixed, **values}, moved))
             image.value = png
             image.width = str(images.css_width(png, figure.dpi))
             t = figure.timings

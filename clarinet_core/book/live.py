@@ -41,6 +41,8 @@ import os
 import threading
 import time
 
+import numpy as np
+
 from clarinet_core.book.frames import WORKERS, compute_frames
 from clarinet_core.book.grids import (_css_token, frame_class, grid_spec, slider_grid,
                                       value_label)
@@ -447,7 +449,8 @@ class LiveFigure:
                     return
                 t0 = time.perf_counter()
                 try:
-                    self.data(**kw)
+                    with np.errstate(all="ignore"):     # a neighbour's warnings: not the reader's
+                        self.data(**kw)
                 except Exception:        # outside the domain: shown when reached
                     continue
                 self.prefetched[self._key(kw)] = time.perf_counter() - t0
