@@ -114,7 +114,7 @@ def test_licence_is_declared_and_its_files_exist():
 def test_core_dependencies_and_extras():
     project = PYPROJECT["project"]
     core = {Requirement(d).name for d in project["dependencies"]}
-    assert core == {"numpy", "scipy", "mpmath", "gmpy2", "platformdirs"}
+    assert core == {"numpy", "scipy", "mpmath", "gmpy2", "numba", "platformdirs"}
     extras = project["optional-dependencies"]
     assert {"book", "dask", "openwind", "test"} <= set(extras)
     book = {Requirement(d).name for d in extras["book"]}
