@@ -34,15 +34,18 @@ M09 = interruption_index(0.005, 1e-4, 0.9)
 E80 = (0.5 - 1e-4) / 80
 
 # name: (kwargs of predict_envelope, log_w fingerprint, N_lin, M, static, growing, w_plus_M)
-# recorded on main ea99bff
+# recorded on main ea99bff; the fingerprints of sim06, sim09 and transient80
+# recorded again when the float64 series became compiled code: ln w̃ moved by
+# at most 8.2e-16 relative (4 ulp; its sums run in another order), the values
+# at M and at the end below are unchanged
 PREDICTIONS = {
     # Fig. 7 of the article (experiments.interrupted_ramp, CASES["sim06"])
     "sim06": (dict(zeta=0.5, eps=0.01, gamma0=1e-4, x0=0.5, gamma_M=0.6, n_iter=M06 + 80,
-                   digits=60, order=8), "903fd3b9606ba781", 5, 60, "eq141", "WfunctionPl",
+                   digits=60, order=8), "499d8b40cad09649", 5, 60, "eq141", "WfunctionPl",
               0.0008186707555757622),
     # Fig. 8 of the article (CASES["sim09"])
     "sim09": (dict(zeta=0.5, eps=0.005, gamma0=1e-4, x0=0.5, gamma_M=0.9, n_iter=M09 + 80,
-                   digits=60, order=8), "ddf9b15952ebef44", 10, 180, "eq14", "WfunctionPl",
+                   digits=60, order=8), "abb3ae0489ab1d7b", 10, 180, "eq14", "WfunctionPl",
               10.439313483861774),
     # Fig. sim-noise-like noisy predictions, noise on γ (the default) and on x
     "noise_gamma": (dict(zeta=0.5, eps=0.01, gamma0=0.1, x0=0.5, gamma_M=0.9, sigma=1e-4),
@@ -55,7 +58,7 @@ PREDICTIONS = {
                         29.88425164122193),
     # experiments.transient_vs_eps, M = 80
     "transient80": (dict(zeta=0.5, eps=E80, gamma0=1e-4, x0=0.5, gamma_M=0.5, digits=40,
-                         n_after=120), "636218576e0e03cd", 8, 80, "eq141", "WfunctionPl",
+                         n_after=120), "4252b8f2780d29aa", 8, 80, "eq141", "WfunctionPl",
                     0.0003268595846366573),
     # experiments.n_lin_grid, one point
     "nlin": (dict(zeta=0.5, eps=0.02, gamma0=0.2, x0=-0.5, gamma_M=0.6), "532ee6e9520cf2ab",

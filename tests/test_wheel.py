@@ -33,7 +33,9 @@ import clarinet_core as cc
 ROOT = Path(__file__).resolve().parents[1]
 PYPROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())
 #: the core dependencies, by distribution name (what the fresh environment may hold)
-CORE = {"numpy", "scipy", "mpmath", "gmpy2", "platformdirs"}
+CORE = {"numpy", "scipy", "mpmath", "gmpy2", "numba", "platformdirs"}
+#: installed with them: numba's compiler back end
+CORE_INDIRECT = {"llvmlite"}
 #: the README's example
 ZETA, EPS, GAMMA0 = 0.45, 2e-3, 0.1
 TIMEOUT_S = 300
@@ -180,7 +182,7 @@ def test_the_wheel_is_imported_from_the_fresh_environment(user_env):
 
 
 def test_only_the_core_dependencies_are_installed(user_env):
-    assert set(user_env["distributions"]) == CORE | {"clarinet-core"}
+    assert set(user_env["distributions"]) == CORE | CORE_INDIRECT | {"clarinet-core"}
     assert {Requirement(d).name for d in PYPROJECT["project"]["dependencies"]} == CORE
 
 
