@@ -96,6 +96,7 @@ sphinx:
     edition_bibliography: book/_ext
     article_numbers: book/_ext
     api_reference: book/_ext
+    explorer_frames: book/_ext
   config:
     # book/_root/index.html: the landing page at the site root, a redirect to
     # book/index.html with an empty inline icon, so that it requests nothing
@@ -122,6 +123,7 @@ sphinx:
       - sphinx.ext.autosummary
       - sphinx.ext.napoleon
       - api_reference          # book/_ext: links to re-exported names (clarinet_core.gamma_st)
+      - explorer_frames        # book/_ext: the explorers' pictures and sounds, into _static/
     # API reference: members in the order of the source, numpy-style
     # sections (Parameters, Returns...) as field lists whose types are plain
     # text (no cross-reference to numpy's or mpmath's classes: the book is
@@ -171,10 +173,13 @@ sphinx:
       tex:
         tags: ams
         inlineMath: [["\\(", "\\)"], ["$", "$"]]
+    # Deferred (run in this order once the page is parsed), so that the page
+    # paints before the widget manager (3.6 MB) has arrived; the manager
+    # renders the widgets on the window's load event, which waits for them.
     nb_ipywidgets_js:
-      offline-widgets-shim.js: {}
-      requirejs/require.js: {}
-      html-manager/dist/embed-amd.js: {}
+      offline-widgets-shim.js: {defer: defer}
+      requirejs/require.js: {defer: defer}
+      html-manager/dist/embed-amd.js: {defer: defer}
     # Colour mode of the theme (pydata-sphinx-theme reads it from
     # html_context; without it the page logs "invalid theme mode"): "auto"
     # follows the reader's OS preference (prefers-color-scheme) until the

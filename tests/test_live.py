@@ -1,4 +1,4 @@
-"""Tests of clarinet_core.book.live (explorers of the static HTML book, issue 10 §1)."""
+"""Tests of clarinet_core.book.live (explorers of the static HTML book)."""
 import io
 import json
 import math
@@ -24,9 +24,19 @@ BOOK = Path(__file__).resolve().parents[1] / "book"
 
 
 @pytest.fixture(autouse=True)
-def _no_frame_cache(monkeypatch):
-    """No frames from (or into) the build's cache, unless a test asks for one."""
+def _no_frame_cache(monkeypatch, tmp_path):
+    """No frames from (or into) the build's cache, unless a test asks for one;
+    the frame files go to a folder of the test."""
     monkeypatch.setattr(frames, "cache_dir", lambda: None)
+    monkeypatch.setattr(frames, "files_dir", lambda: str(tmp_path / "explorer-files"))
+
+
+def _file(widget):
+    """The bytes of the frame file an ``Image`` or ``Audio`` of format "url" names."""
+    assert widget.format == "url"
+    url = bytes(widget.value).decode()
+    assert url.startswith("_static/explorer-files/"), url      # no book root above the test
+    return Path(frames.files_dir(), url.rsplit("/", 1)[1]).read_bytes()
 
 
 # ------------------------------------------------------------------ mode --
@@ -183,9 +193,9 @@ def test_compact_png_is_a_palette_png_smaller_than_the_original():
     assert len(small) < 0.5 * len(png)
 
 
-def test_frames_fit_the_page_budget():
-    # 49 frames (7 x 7) as base64 (x 4/3) within half of a 10 MB page
-    assert 49 * len(images.compact_png(_png_of_a_figure())) * 4 / 3 < 5e6
+def test_a_frame_is_a_small_file():
+    # a frame is fetched when a slider reaches it: 0.2 s at 5 Mbit/s
+    assert len(images.compact_png(_png_of_a_figure())) < 125_000
 
 
 def _wav(rate, n):
@@ -206,6 +216,38 @@ def test_compact_wav_halves_22050_hz_to_11025_hz():
 def test_compact_wav_keeps_a_rate_it_cannot_divide():
     wav = _wav(16000, 100)
     assert images.compact_wav(wav) == wav
+
+
+def test_compact_ogg_is_vorbis_at_the_audio_rate_and_smaller_than_the_wav():
+    import soundfile
+
+    wav = _wav(22050, 4 * 22050)
+    ogg = images.compact_ogg(wav)
+    info = soundfile.info(io.BytesIO(ogg))
+    assert ogg[:4] == b"OggS" and info.format == "OGG" and info.subtype == "VORBIS"
+    assert info.samplerate == images.AUDIO_RATE and info.channels == 1
+    assert abs(info.duration - 4.0) < 0.05
+    assert len(ogg) < len(images.compact_wav(wav)) / 4
+
+
+def test_compact_ogg_keeps_the_sound():
+    import soundfile
+
+    t = np.arange(2 * 22050) / 22050
+    buf = io.BytesIO()
+    with wave.open(buf, "wb") as w:
+        w.setnchannels(1)
+        w.setsampwidth(2)
+        w.setframerate(22050)
+        w.writeframes(np.round(2e4 * np.sin(2 * np.pi * 148 * t)).astype("<i2").tobytes())
+    back, rate = soundfile.read(io.BytesIO(images.compact_ogg(buf.getvalue())))
+    ref = 2e4 / 32768 * np.sin(2 * np.pi * 148 * np.arange(len(back)) / rate)
+    assert np.sqrt(np.mean((back[2000:-2000] - ref[2000:-2000]) ** 2)) < 0.05
+
+
+def test_compact_ogg_rejects_a_quality_outside_0_1():
+    with pytest.raises(ValueError, match="quality"):
+        images.compact_ogg(_wav(22050, 100), quality=1.5)
 
 
 # ------------------------------------------------------- static explorer --
@@ -244,11 +286,52 @@ def test_static_explorer_two_sliders_nested_stacks(workers):
     assert s1.value == "0.42" and s2.value == "0.5"          # the initial values
 
 
-def test_static_explorer_frames_differ_and_are_pngs():
+def test_static_explorer_frames_differ_and_are_png_files():
     box = live.static_explorer(_toy, {"a": ex.gamma_slider(0.42, hi=0.8, desc="a")}, vary={"a": 3},
                                workers=1)
-    pngs = [c.value for c in box.children[2].children]
+    imgs = box.children[2].children
+    pngs = [_file(c) for c in imgs]
     assert all(p[:4] == b"\x89PNG" for p in pngs) and len(set(pngs)) == 3
+    # the width of the picture as drawn (100 CSS px per inch), not of the URL
+    assert [c.width for c in imgs] == [str(images.css_width(p, images.DPI)) for p in pngs]
+
+
+def test_static_explorer_puts_no_picture_in_the_widget_state():
+    box = live.static_explorer(_toy, {"a": ex.gamma_slider(0.42, hi=0.8, desc="a")}, vary={"a": 3},
+                               workers=1)
+    import base64
+
+    from ipywidgets.embed import dependency_state
+
+    # the state of the explorer and of every widget in it, as a page embeds it
+    state = widgets.Widget.get_manager_state(widgets=[], drop_defaults=True)
+    state["state"] = dependency_state(box, drop_defaults=True)
+    assert len(json.dumps(state)) < 40_000
+    buffers = [base64.b64decode(b["data"]) for m in state["state"].values()
+               for b in m.get("buffers", ())]
+    assert len(buffers) == 3 and not any(b.startswith(b"\x89PNG") for b in buffers)
+    assert all(b.startswith(b"_static/explorer-files/") for b in buffers)
+
+
+def test_frame_urls_are_relative_to_the_chapter_page(tmp_path):
+    (tmp_path / "_config.yml").write_text("")
+    (tmp_path / "_toc.yml").write_text("")
+    (tmp_path / "book" / "part").mkdir(parents=True)
+    assert live.files_url("f.png", tmp_path) == "_static/explorer-files/f.png"
+    assert live.files_url("f.png", tmp_path / "book") == "../_static/explorer-files/f.png"
+    assert live.files_url("f.png", tmp_path / "book" / "part") == \
+        "../../_static/explorer-files/f.png"
+
+
+def test_store_file_names_a_file_by_its_bytes(tmp_path):
+    a = frames.store_file(b"one", ".png", str(tmp_path))
+    assert a == frames.store_file(b"one", ".png", str(tmp_path))
+    assert a != frames.store_file(b"two", ".png", str(tmp_path))
+    assert (tmp_path / a).read_bytes() == b"one" and a.endswith(".png")
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        [a, frames.store_file(b"two", ".png", str(tmp_path))])          # no temporary left
+    with pytest.raises(ValueError, match="suffix"):
+        frames.store_file(b"x", "/../x", str(tmp_path))
 
 
 def test_static_explorer_frozen_slider_is_text():
@@ -268,7 +351,7 @@ def test_static_explorer_extra_follows_the_slider():
                      "<code>a times 2 = 1.60</code>"]
 
 
-def test_static_explorer_extra_audio_is_a_compact_audio_widget():
+def test_static_explorer_extra_audio_is_an_ogg_vorbis_file():
     from IPython.display import Audio
 
     def sound(a, **_):
@@ -276,10 +359,13 @@ def test_static_explorer_extra_audio_is_a_compact_audio_widget():
 
     box = live.static_explorer(_toy, {"a": ex.gamma_slider(0.42, hi=0.8, desc="a")},
                                vary={"a": 2}, extra=sound, workers=1)
-    audio = box.children[2].children[0].children[1]
-    assert isinstance(audio, widgets.Audio)
-    with wave.open(io.BytesIO(audio.value)) as w:
-        assert w.getframerate() == images.AUDIO_RATE
+    audios = [c.children[1] for c in box.children[2].children]
+    assert all(isinstance(a, widgets.Audio) and not a.autoplay for a in audios)
+    oggs = [_file(a) for a in audios]
+    import soundfile
+    assert all(soundfile.info(io.BytesIO(o)).samplerate == images.AUDIO_RATE for o in oggs)
+    assert all(o[:4] == b"OggS" for o in oggs) and len(set(oggs)) == 2
+    assert [bytes(a.value).decode().endswith(".ogg") for a in audios] == [True, True]
 
 
 def test_static_explorer_out_of_domain_frame_fails_the_build_naming_the_frame():

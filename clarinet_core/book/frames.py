@@ -3,11 +3,17 @@ computed in worker processes, and kept between builds.
 
 Frames are computed in :data:`WORKERS` forked processes (so that functions
 defined in a notebook work), drawn at :data:`clarinet_core.book.images.DPI` and
-stored as palette PNGs; audio as 11 025 Hz WAV.  They are kept in
+stored as palette PNGs; audio as 11 025 Hz Ogg Vorbis.  They are kept in
 ``frames/`` of the package's cache directory (:func:`cache_dir`;
 the build directory of a clone when the book is built with its Makefile), keyed by the parameters and the
 source of ``clarinet_core`` (:func:`frame_key`), so that a rebuild with unchanged code
 reuses them.
+
+The HTML book fetches each picture and sound as a file of its own, when its
+slider reaches it, rather than reading all of them from the page:
+:func:`store_file` writes a frame's bytes under a name made of their hash into
+:func:`files_dir`, from where the book build copies the files its pages name
+(``book/_ext/explorer_frames.py``).
 """
 from __future__ import annotations
 
@@ -18,10 +24,11 @@ import os
 
 from clarinet_core.experiments.paths import cache_root
 from clarinet_core.book.figures._style import new_figure
-from clarinet_core.book.images import (AUDIO_RATE, COLORS, DPI, compact_png,
-                                       compact_wav, figure_png, render_png)
+from clarinet_core.book.images import (AUDIO_QUALITY, AUDIO_RATE, COLORS, DPI, compact_ogg,
+                                       compact_png, figure_png, render_png)
 
-__all__ = ["WORKERS", "FrameError", "compute_frames", "cache_dir", "frame_key"]
+__all__ = ["WORKERS", "FrameError", "compute_frames", "cache_dir", "frame_key", "files_dir",
+           "store_file"]
 
 #: worker processes computing the frames
 WORKERS = 2
@@ -43,12 +50,12 @@ def _describe(fig_func, values, fixed):
 
 
 def _below(obj):
-    """What ``extra`` returned, as ``("audio", wav)``, ``("html", text)`` or None."""
+    """What ``extra`` returned, as ``("audio", ogg)``, ``("html", text)`` or None."""
     if obj is None:
         return None
     data = getattr(obj, "data", None)
     if type(obj).__name__ == "Audio" and isinstance(data, bytes | bytearray):
-        return ("audio", compact_wav(bytes(data)))
+        return ("audio", compact_ogg(bytes(data)))
     if isinstance(obj, str):
         return ("html", f"<code>{html.escape(obj)}</code>")
     if hasattr(obj, "_repr_html_"):
@@ -144,6 +151,35 @@ def cache_dir():
     return os.path.join(cache_root(), "frames")
 
 
+def files_dir():
+    """``explorer-files/`` under :func:`clarinet_core.experiments.paths.cache_root`:
+    the pictures and sounds of the static explorers as files (:func:`store_file`),
+    which the book build copies into the book."""
+    return os.path.join(cache_root(), "explorer-files")
+
+
+def store_file(data, suffix, directory=None):
+    """Write ``data`` (bytes) as a file named by its SHA-256 and ``suffix``
+    (``".png"``, ``".ogg"``) into ``directory`` (default :func:`files_dir`) and
+    return the name.  Equal frames share one file, and a name never stands for
+    other bytes, so that a browser may keep a fetched frame for good."""
+    import hashlib
+    import re
+
+    if not re.fullmatch(r"\.[a-z0-9]{1,5}", suffix):
+        raise ValueError(f"suffix = {suffix!r}: a dot and up to 5 letters or digits")
+    directory = files_dir() if directory is None else directory
+    name = hashlib.sha256(data).hexdigest()[:32] + suffix
+    path = os.path.join(directory, name)
+    if not os.path.isfile(path):
+        os.makedirs(directory, exist_ok=True)
+        tmp = f"{path}.{os.getpid()}.tmp"
+        with open(tmp, "wb") as f:
+            f.write(data)
+        os.replace(tmp, path)
+    return name
+
+
 _SOURCE_HASH = None
 
 
@@ -178,12 +214,12 @@ def _code_id(f):
 
 def frame_key(fig_func, kwargs, extra=None, dpi=DPI):
     """Cache key of one frame: figure function, parameters, ``extra``, the look
-    (dpi, palette, audio rate) and the source of clarinet_core."""
+    (dpi, palette, audio rate and quality) and the source of clarinet_core."""
     import hashlib
     ident = (getattr(fig_func, "__name__", None), _code_id(getattr(fig_func, "data", None)),
              _code_id(getattr(fig_func, "plot", fig_func)),
              sorted((k, repr(v)) for k, v in kwargs.items()), _code_id(extra), dpi, COLORS,
-             AUDIO_RATE, _source_hash())
+             AUDIO_RATE, AUDIO_QUALITY, _source_hash())
     return hashlib.sha256(repr(ident).encode()).hexdigest()
 
 

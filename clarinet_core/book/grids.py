@@ -36,8 +36,8 @@ DIGITS_GRID = (5, 12, 20, 45, 80, 120, 200, 250)
 
 
 #: the ε values of the explorers that carry a sound with every frame (chapters 8
-#: to 10), EPS_GRID without 0.002, so that their pages stay within the weight
-#: budget of the book (tests/browser/test_static_explorers.py)
+#: to 10), EPS_GRID without 0.002: each frame of these costs a simulation and a
+#: sound, computed at build time and stored in the book
 EPS_GRID_SOUND = tuple(e for e in EPS_GRID if e != 0.002)
 
 #: the noise levels of the noisy-ramp explorer (a sound with every frame), three

@@ -1,9 +1,11 @@
-"""Pictures and sounds as the book stores them: PNG and WAV encoding.
+"""Pictures and sounds as the book stores them: PNG, WAV and Ogg Vorbis encoding.
 
 The book shows :data:`PX_PER_INCH` CSS pixels per figure inch.  Static
 figures, explorer frames and live explorer pictures are encoded here: a
 matplotlib figure to PNG (:func:`figure_png`, :func:`fast_png`), a palette PNG
-(:func:`compact_png`) and a resampled WAV (:func:`compact_wav`).
+(:func:`compact_png`), a resampled WAV (:func:`compact_wav`) and the sound of
+an explorer frame as Ogg Vorbis (:func:`compact_ogg`), a format every current
+browser plays, about ten times smaller than the WAV.
 """
 from __future__ import annotations
 
@@ -13,7 +15,8 @@ import wave
 import numpy as np
 
 __all__ = ["PX_PER_INCH", "FRAME_SCALE", "DPI", "COLORS", "AUDIO_RATE", "LIVE_DPI",
-           "css_width", "compact_png", "compact_wav", "fast_png", "figure_png",
+           "AUDIO_QUALITY", "css_width", "compact_png", "compact_wav", "compact_ogg",
+           "fast_png", "figure_png",
            "render_png"]
 
 #: CSS pixels per figure inch in the book — the inline backend and the
@@ -22,7 +25,7 @@ __all__ = ["PX_PER_INCH", "FRAME_SCALE", "DPI", "COLORS", "AUDIO_RATE", "LIVE_DP
 PX_PER_INCH = 100
 #: device pixels per CSS pixel of the precomputed pictures — drawn at 1.25 times
 #: the size they are shown at (sharper on hi-dpi screens, never enlarged;
-#: 1.25 rather than 2 keeps the pages within their 10 MB budget)
+#: 1.25 rather than 2 keeps the frame files, fetched one by one, small)
 FRAME_SCALE = 1.25
 
 
@@ -37,6 +40,10 @@ COLORS = 32
 
 #: sample rate of the precomputed audio (Hz)
 AUDIO_RATE = 11025
+
+#: Vorbis quality of the precomputed audio, from 0 (smallest) to 1 (best), the
+#: complement of libsndfile's ``compression_level``
+AUDIO_QUALITY = 0.4
 
 
 def css_width(png, dpi):
@@ -76,6 +83,21 @@ def compact_wav(wav, rate=AUDIO_RATE):
         w.setsampwidth(2)
         w.setframerate(rate)
         w.writeframes(np.round(s).astype("<i2").tobytes())
+    return out.getvalue()
+
+
+def compact_ogg(wav, rate=AUDIO_RATE, quality=AUDIO_QUALITY):
+    """A WAV as mono Ogg Vorbis bytes at ``rate`` Hz (resampled as by
+    :func:`compact_wav`) and Vorbis quality ``quality`` (0 to 1)."""
+    import soundfile
+
+    if not 0 <= quality <= 1:
+        raise ValueError(f"quality = {quality!r} must be between 0 and 1")
+    data, fr = soundfile.read(io.BytesIO(compact_wav(wav, rate)), dtype="float32",
+                              always_2d=True)
+    out = io.BytesIO()
+    soundfile.write(out, data.mean(axis=1), fr, format="OGG", subtype="VORBIS",
+                    compression_level=1.0 - quality)
     return out.getvalue()
 
 

@@ -21,6 +21,13 @@ test can check the visible picture is the right one.  Audio players and
 numbers shown below a picture (the explorer's ``extra``) are precomputed with
 each picture and follow the sliders too.
 
+Pictures and sounds are files of the book (``Image`` and ``Audio`` of format
+``"url"``, read from ``_static/explorer-files/`` of the built book, see
+:func:`files_url`), not bytes in the page: the ``Stack`` renders only its
+selected child, so a browser fetches the frame the sliders show and no other,
+and the page (whose widget state sits in its head) stays small and paints at
+once.
+
 The frames are computed by :mod:`clarinet_core.book.frames` (worker processes, a
 cache between builds) and encoded by :mod:`clarinet_core.book.images`.  Nothing of
 this is written into the committed notebooks: the static mode runs only in
@@ -38,13 +45,14 @@ import html
 import itertools
 import os
 
-from clarinet_core.book.frames import WORKERS, compute_frames
+from clarinet_core.book.frames import WORKERS, compute_frames, store_file
 from clarinet_core.book.grids import (_css_token, frame_class, grid_spec, slider_grid,
                                       value_label)
 from clarinet_core.book.images import DPI, LIVE_DPI, css_width, fast_png
 
-__all__ = ["ENV_VAR", "REGISTRY", "static_mode", "caption_widget", "mode_line", "promise_line",
-           "static_explorer", "LiveFigure", "SYMBOLS"]
+__all__ = ["ENV_VAR", "FILES_URL_DIR", "REGISTRY", "static_mode", "caption_widget",
+           "mode_line", "promise_line", "files_url", "static_explorer", "LiveFigure",
+           "SYMBOLS"]
 
 #: environment variable that selects the static mode (set by ``make html``)
 ENV_VAR = "CLARINET_STATIC_EXPLORERS"
@@ -60,19 +68,36 @@ def static_mode(environ=None) -> bool:
     return env.get(ENV_VAR, "").strip().lower() not in ("", "0", "false", "no")
 
 
-# --------------------------------------------------------------------------
-# grids
-# --------------------------------------------------------------------------
+#: folder of the built book's ``_static/`` holding the explorers' pictures and
+#: sounds (``book/_ext/explorer_frames.py`` copies them there)
+FILES_URL_DIR = "explorer-files"
+
+#: files that mark the root folder of the book (beside ``_static/`` once built)
+_BOOK_ROOT_FILES = ("_config.yml", "_toc.yml")
 
 
-# --------------------------------------------------------------------------
-# compact pictures and sounds
-# --------------------------------------------------------------------------
+def files_url(name, start=None):
+    """URL of the frame file ``name`` (:func:`clarinet_core.book.frames.store_file`)
+    as read by the page of the notebook run in the folder ``start`` (default: the
+    current one, where Jupyter Book and nbval run a notebook).
 
-
-# --------------------------------------------------------------------------
-# frames, in worker processes
-# --------------------------------------------------------------------------
+    A page's URL is relative, so that the book also works from a folder or
+    under any address: a chapter ``book/08_example_below.ipynb`` becomes
+    ``book/08_example_below.html``, one folder below ``_static/``, hence
+    ``../_static/explorer-files/<name>`` -- one ``../`` for each folder between
+    the book's root (the folder of ``_config.yml`` and ``_toc.yml``) and the
+    notebook; ``_static/explorer-files/<name>`` when no book root is found.
+    The book build checks every such URL against its page.
+    """
+    here = os.path.abspath(start or os.getcwd())
+    depth, d = 0, here
+    while not all(os.path.isfile(os.path.join(d, f)) for f in _BOOK_ROOT_FILES):
+        parent = os.path.dirname(d)
+        if parent == d:
+            depth = 0
+            break
+        d, depth = parent, depth + 1
+    return "../" * depth + f"_static/{FILES_URL_DIR}/{name}"
 
 
 # --------------------------------------------------------------------------
@@ -180,7 +205,7 @@ REGISTRY = []
 
 
 def static_explorer(fig_func, sliders, fixed=None, extra=None, vary=None, dpi=DPI,
-                    workers=WORKERS, cache=None, caption=None):
+                    workers=WORKERS, cache=None, caption=None, files=None):
     """The explorer of the static HTML book (see the module docstring).
 
     Every frame must be valid: a frame that cannot be drawn raises
@@ -197,13 +222,18 @@ def static_explorer(fig_func, sliders, fixed=None, extra=None, vary=None, dpi=DP
         Sliders to precompute (:func:`grid_spec`).
     caption : str, optional
         Shown first, as in the live explorer (class ``explorer-caption``).
+    files : str, optional
+        Folder the pictures and sounds are written to, by default
+        :func:`clarinet_core.book.frames.files_dir` (where the book build finds them).
 
     Returns
     -------
     ipywidgets.VBox
         Classes ``cc-explorer cc-static-explorer``; its sliders are
         ``SelectionSlider`` s (classes ``cc-static-slider`` and ``cc-slider-<keyword>``);
-        pictures are ``Image`` s of classes ``cc-frame`` and :func:`frame_class`.
+        pictures are ``Image`` s of format ``"url"`` (:func:`files_url`) and of
+        classes ``cc-frame`` and :func:`frame_class`; sounds are ``Audio`` s of
+        format ``"url"``.
     """
     import ipywidgets as widgets
 
@@ -223,9 +253,13 @@ def static_explorer(fig_func, sliders, fixed=None, extra=None, vary=None, dpi=DP
                          grids={k: list(g[0]) for k, g in zip(names, grids)},
                          frozen=dict(frozen), fixed=dict(fixed)))
 
+    def url(data, suffix):
+        return files_url(store_file(data, suffix, files)).encode()
+
     def frame_widget(c, f):
         png, below, err = f
-        img = widgets.Image(value=png, format="png", width=str(css_width(png, dpi)))
+        img = widgets.Image(value=url(png, ".png"), format="url",
+                            width=str(css_width(png, dpi)))
         img.add_class("cc-frame")
         img.add_class(frame_class(names, [grids[j][1][i] for j, i in enumerate(c)]))
         if err:
@@ -234,8 +268,8 @@ def static_explorer(fig_func, sliders, fixed=None, extra=None, vary=None, dpi=DP
         if below is not None:
             kind, payload = below
             if kind == "audio":
-                parts.append(widgets.Audio(value=payload, format="wav", autoplay=False,
-                                           loop=False, controls=True))
+                parts.append(widgets.Audio(value=url(payload, ".ogg"), format="url",
+                                           autoplay=False, loop=False, controls=True))
             else:
                 parts.append(widgets.HTML(value=payload))
         return img if len(parts) == 1 else widgets.VBox(parts)

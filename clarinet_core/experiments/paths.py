@@ -20,7 +20,8 @@ Below the root: the stored experiments of
 with the atlas's partial sweep store beside its result), the raw openwind
 runs of :mod:`clarinet_core.experiments.openwind` (``<root>/openwind/``, or
 ``$CLARINET_OPENWIND_CACHE``; the same cache) and the explorer frames of
-the HTML book build, :mod:`clarinet_core.book.frames` (``<root>/frames/``).
+the HTML book build, :mod:`clarinet_core.book.frames` (``<root>/frames/``, and
+the pictures and sounds as the book's files in ``<root>/explorer-files/``).
 """
 from __future__ import annotations
 
