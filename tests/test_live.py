@@ -368,6 +368,25 @@ def test_static_explorer_extra_audio_is_an_ogg_vorbis_file():
     assert [bytes(a.value).decode().endswith(".ogg") for a in audios] == [True, True]
 
 
+def test_static_explorer_labelled_sound_is_a_labelled_player_of_an_ogg_file():
+    from clarinet_core.book.audio import audio_player
+
+    def sound(a, **_):
+        return audio_player(np.sin(np.arange(300) * a), label=f"Sound at a = {a}")
+
+    box = live.static_explorer(_toy, {"a": ex.gamma_slider(0.42, hi=0.8, desc="a")},
+                               vary={"a": 2}, extra=sound, workers=1)
+    players = [c.children[1] for c in box.children[2].children]
+    assert all(isinstance(p, widgets.HTML) for p in players)
+    values = box.children[0].children[0].options
+    for p, a in zip(players, values, strict=True):
+        assert f"<figcaption>Sound at a = {a};" in p.value and "base64" not in p.value
+        assert f'aria-label="Sound at a = {a};' in p.value
+        src = re.search(r'<audio [^>]*src="([^"]+)"', p.value).group(1)
+        assert src.startswith("_static/explorer-files/") and src.endswith(".ogg")
+        assert Path(frames.files_dir(), src.rsplit("/", 1)[1]).read_bytes()[:4] == b"OggS"
+
+
 def test_static_explorer_out_of_domain_frame_fails_the_build_naming_the_frame():
     # gamma_slider range [0.01, 0.99]: the toy raises above 0.9; in the static book
     # a frame that cannot be drawn is an error naming its parameters, not a picture

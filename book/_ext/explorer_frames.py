@@ -2,7 +2,8 @@
 
 In the HTML book an explorer's frames are files, fetched by the browser when
 a slider reaches them (``clarinet_core.book.live``): each ``Image`` or
-``Audio`` widget of format ``"url"`` names a file of
+``Audio`` widget of format ``"url"``, and each labelled sound player (an
+``HTML`` widget with an ``<audio src=...>``), names a file of
 ``_static/explorer-files/``, relative to its page.  The kernel that ran the
 chapter wrote these files into ``clarinet_core.book.frames.files_dir()``
 (``CLARINET_CACHE_DIR``, shared by every build of a clone), which also holds
@@ -17,6 +18,7 @@ book with a missing frame would show a broken picture, offline or not.
 from __future__ import annotations
 
 import base64
+import html
 import json
 import posixpath
 import re
@@ -34,25 +36,33 @@ logger = logging.getLogger(__name__)
 # the widget state of a page, as myst-nb writes it into the page's head (a
 # "</script>" inside the JSON is written "<\/script>")
 _STATE = re.compile(r'<script[^>]*type="application/vnd\.jupyter\.widget-state\+json"[^>]*>'
-                    r"(.*?)</script>", re.S)
+                    r"(.*?)</script>", re.DOTALL)
 _MEDIA = {"ImageModel", "AudioModel"}
+# a URL of an explorer file inside the HTML of a widget (an <audio src="...">)
+_IN_HTML = re.compile(r"""[^\s"'<>=]*""" + re.escape(FILES_URL_DIR) + r"""/[^\s"'<>]+""")
 
 
 def _urls(state):
-    """The URLs of the ``Image`` and ``Audio`` widgets of format ``"url"`` in a
-    widget state (``{"state": {model_id: {"model_name", "state", "buffers"}}}``)."""
+    """The URLs of explorer files in a widget state (``{"state": {model_id:
+    {"model_name", "state", "buffers"}}}``): the value of each ``Image`` and
+    ``Audio`` of format ``"url"``, and those inside the value of other widgets
+    (an ``HTML`` widget's ``<audio src=...>``)."""
     for model in state.get("state", {}).values():
-        if model.get("model_name") not in _MEDIA or model.get("state", {}).get("format") != "url":
-            continue
-        value = model["state"].get("value")
-        for buf in model.get("buffers", ()):
-            if buf.get("path") == ["value"]:
-                data = buf["data"]
-                value = base64.b64decode(data) if buf.get("encoding") == "base64" else data
-        if isinstance(value, bytes | bytearray):
-            value = bytes(value).decode("utf-8")
-        if isinstance(value, str) and value:
-            yield value
+        st = model.get("state", {})
+        value = st.get("value")
+        if model.get("model_name") in _MEDIA:
+            if st.get("format") != "url":
+                continue
+            for buf in model.get("buffers", ()):
+                if buf.get("path") == ["value"]:
+                    data = buf["data"]
+                    value = base64.b64decode(data) if buf.get("encoding") == "base64" else data
+            if isinstance(value, bytes | bytearray):
+                value = bytes(value).decode("utf-8")
+            if isinstance(value, str) and value:
+                yield value
+        elif isinstance(value, str):
+            yield from (html.unescape(u) for u in _IN_HTML.findall(value))
 
 
 def page_files(page: str, text: str):

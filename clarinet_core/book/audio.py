@@ -22,7 +22,7 @@ from clarinet_core.model.profiles import interruption_index
 from clarinet_core.model.simulation import simulate
 
 __all__ = ["LENGTH_M", "SOUND_SPEED", "round_trip_time", "pressure_signal",
-           "render_pressure", "LabelledAudio", "audio_player", "attack_audio",
+           "render_pressure", "LabelledAudio", "player_html", "audio_player", "attack_audio",
            "attack_signal", "run_audio"]
 
 #: assumed resonator length (m)
@@ -92,14 +92,29 @@ class LabelledAudio:
         import html
         player = self.audio._repr_html_()
         player = player.replace("<audio ", f'<audio aria-label="{html.escape(self.label)}" ', 1)
-        text = html.escape(self.label)
-        for sym, sub in (("γ_M", "γ<sub>M</sub>"), ("γ₀", "γ<sub>0</sub>")):
-            text = text.replace(sym, sub)
-        return (f'<figure class="audio-player"><figcaption>{text}'
-                f"</figcaption>{player}</figure>")
+        return _figure(self.label, player)
 
     def __repr__(self):
         return f"<audio player: {self.label}>"
+
+
+def _figure(label, player):
+    import html
+    text = html.escape(label)
+    for sym, sub in (("γ_M", "γ<sub>M</sub>"), ("γ₀", "γ<sub>0</sub>")):
+        text = text.replace(sym, sub)
+    return f'<figure class="audio-player"><figcaption>{text}</figcaption>{player}</figure>'
+
+
+def player_html(label, src):
+    """A labelled player (as :class:`LabelledAudio` shows) of the sound at the URL
+    ``src``: ``<figure>`` with the label as ``<figcaption>`` and as the
+    ``aria-label`` of the ``<audio>`` element.  The static HTML book shows the
+    explorers' sounds so, each a file fetched when its frame is shown
+    (``preload="metadata"``: the player shows the duration at once)."""
+    import html
+    return _figure(label, f'<audio aria-label="{html.escape(label)}" controls preload="metadata" '
+                          f'src="{html.escape(src)}"></audio>')
 
 
 def audio_player(x, rate=22050, label=None, **kwargs):

@@ -22,6 +22,7 @@ import html
 import multiprocessing
 import os
 
+from clarinet_core.book.audio import LabelledAudio
 from clarinet_core.experiments.paths import cache_root
 from clarinet_core.book.figures._style import new_figure
 from clarinet_core.book.images import (AUDIO_QUALITY, AUDIO_RATE, COLORS, DPI, compact_ogg,
@@ -50,12 +51,15 @@ def _describe(fig_func, values, fixed):
 
 
 def _below(obj):
-    """What ``extra`` returned, as ``("audio", ogg)``, ``("html", text)`` or None."""
+    """What ``extra`` returned, as ``("audio", (ogg, label))`` (``label`` None for an
+    unlabelled ``IPython.display.Audio``), ``("html", text)`` or None."""
     if obj is None:
         return None
     data = getattr(obj, "data", None)
+    if isinstance(obj, LabelledAudio):
+        return ("audio", (compact_ogg(bytes(obj.data)), obj.label))
     if type(obj).__name__ == "Audio" and isinstance(data, bytes | bytearray):
-        return ("audio", compact_ogg(bytes(data)))
+        return ("audio", (compact_ogg(bytes(data)), None))
     if isinstance(obj, str):
         return ("html", f"<code>{html.escape(obj)}</code>")
     if hasattr(obj, "_repr_html_"):

@@ -45,6 +45,7 @@ import html
 import itertools
 import os
 
+from clarinet_core.book.audio import player_html
 from clarinet_core.book.frames import WORKERS, compute_frames, store_file
 from clarinet_core.book.grids import (_css_token, frame_class, grid_spec, slider_grid,
                                       value_label)
@@ -232,8 +233,10 @@ def static_explorer(fig_func, sliders, fixed=None, extra=None, vary=None, dpi=DP
         Classes ``cc-explorer cc-static-explorer``; its sliders are
         ``SelectionSlider`` s (classes ``cc-static-slider`` and ``cc-slider-<keyword>``);
         pictures are ``Image`` s of format ``"url"`` (:func:`files_url`) and of
-        classes ``cc-frame`` and :func:`frame_class`; sounds are ``Audio`` s of
-        format ``"url"``.
+        classes ``cc-frame`` and :func:`frame_class`; sounds are Ogg Vorbis files
+        too, played by an ``Audio`` of format ``"url"`` or, for a
+        :class:`clarinet_core.book.audio.LabelledAudio`, by its labelled player
+        (:func:`clarinet_core.book.audio.player_html`).
     """
     import ipywidgets as widgets
 
@@ -268,8 +271,13 @@ def static_explorer(fig_func, sliders, fixed=None, extra=None, vary=None, dpi=DP
         if below is not None:
             kind, payload = below
             if kind == "audio":
-                parts.append(widgets.Audio(value=url(payload, ".ogg"), format="url",
-                                           autoplay=False, loop=False, controls=True))
+                ogg, label = payload
+                src = url(ogg, ".ogg")
+                if label is None:
+                    parts.append(widgets.Audio(value=src, format="url", autoplay=False,
+                                               loop=False, controls=True))
+                else:                   # a labelled player (caption, aria-label)
+                    parts.append(widgets.HTML(value=player_html(label, src.decode())))
             else:
                 parts.append(widgets.HTML(value=payload))
         return img if len(parts) == 1 else widgets.VBox(parts)

@@ -4,6 +4,9 @@
   serving ``_build/html``; the tests SKIP with a clear reason when
   ``_build/html/index.html`` is missing (the book is not built), unless
   ``BROWSER_TESTS_REQUIRED=1`` (set by ``make test``), where they FAIL.
+  ``compressing_book_server``: the same, with text (HTML, JavaScript, CSS,
+  SVG) sent gzip-compressed to a browser that accepts it, as web hosts serve
+  a static site.
 * ``browser``: Playwright for Python driving Debian's chromium, found as
   ``make chromium`` finds it: ``$CHROMIUM`` if set (exactly that file), else
   ``chromium`` on ``$PATH`` (``make browser-tests`` exports ``$CHROMIUM``).
@@ -119,10 +122,44 @@ def built_book() -> Path:
     return HTML_DIR
 
 
-@pytest.fixture(scope="session")
-def book_server(built_book):
-    """Base URL (``http://127.0.0.1:PORT``) of a server of ``_build/html``."""
-    handler = functools.partial(_QuietHandler, directory=str(built_book))
+#: media types that web hosts compress (pictures and sounds are compressed already)
+COMPRESSED_TYPES = ("text/", "application/javascript", "text/javascript", "application/json",
+                    "image/svg+xml")
+
+
+class _CompressingHandler(_QuietHandler):
+    """Text files gzip-compressed (level 6, the usual default of web servers) when
+    the request accepts gzip; every other file as :class:`_QuietHandler` sends it."""
+
+    _cache: dict = {}
+
+    def send_head(self):
+        path = self.translate_path(self.path)
+        if os.path.isdir(path):
+            path = os.path.join(path, "index.html")
+        ctype = self.guess_type(path)
+        accepts = "gzip" in self.headers.get("Accept-Encoding", "")
+        if not (accepts and os.path.isfile(path) and ctype.startswith(COMPRESSED_TYPES)):
+            return super().send_head()
+        import gzip
+        import io
+
+        key = (path, os.stat(path).st_mtime_ns)
+        if key not in self._cache:
+            with open(path, "rb") as f:
+                self._cache[key] = gzip.compress(f.read(), compresslevel=6, mtime=0)
+        body = self._cache[key]
+        self.send_response(200)
+        self.send_header("Content-Type", ctype)
+        self.send_header("Content-Encoding", "gzip")
+        self.send_header("Vary", "Accept-Encoding")
+        self.send_header("Content-Length", str(len(body)))
+        self.end_headers()
+        return io.BytesIO(body)
+
+
+def _serve(directory, handler_class):
+    handler = functools.partial(handler_class, directory=str(directory))
     httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
     httpd.daemon_threads = True
     thread = threading.Thread(target=httpd.serve_forever, name="book-server", daemon=True)
@@ -133,6 +170,18 @@ def book_server(built_book):
         httpd.shutdown()
         httpd.server_close()
         thread.join(timeout=10)
+
+
+@pytest.fixture(scope="session")
+def compressing_book_server(built_book):
+    """Base URL of a server of ``_build/html`` that compresses text as web hosts do."""
+    yield from _serve(built_book, _CompressingHandler)
+
+
+@pytest.fixture(scope="session")
+def book_server(built_book):
+    """Base URL (``http://127.0.0.1:PORT``) of a server of ``_build/html``."""
+    yield from _serve(built_book, _QuietHandler)
 
 
 # --------------------------------------------------------------- browser --

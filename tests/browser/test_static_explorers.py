@@ -1,4 +1,4 @@
-"""The explorers of the built HTML book answer their sliders with no kernel (issue 10 §1).
+"""The explorers of the built HTML book answer their sliders with no kernel.
 
 chromium (offline, see conftest) visits every page of ``_toc.yml``.  Every
 explorer of a chapter must be a static one (class ``cc-static-explorer``,
@@ -16,7 +16,9 @@ handle, press the arrow key; then
   before it (the initial position);
 * a sound or numbers under the picture are part of the frame shown.
 
-Also: each page <= 10 MB, the whole ``_build/html`` <= 80 MB (issue 10).
+Also: each page's HTML file <= 2 MB (the pictures and sounds are files of
+their own, fetched when a slider reaches them; what a page fetches before a
+slider moves is ``test_light_pages.py``), the whole ``_build/html`` <= 80 MB.
 
 Waits are on conditions with timeouts (no sleeps).
 """
@@ -147,7 +149,7 @@ def test_static_explorers_answer_their_sliders(browser, book_server, page_name):
         context.close()
 
 
-PAGE_MB = 10
+PAGE_MB = 2
 BOOK_MB = 80
 
 
