@@ -36,13 +36,14 @@ JS_WIDGETS_RENDERED = """() => [...document.querySelectorAll(
     'script[type="application/vnd.jupyter.widget-view+json"]')]
     .every(s => s.parentElement.querySelector('.jupyter-widgets'))"""
 
-# the picture that the first explorer shows, once it has arrived: when its
-# response ended (ms since the navigation started), else null
+# the picture that the first explorer shows, once it has arrived: {t: when its
+# response ended, ms since the navigation started; null for a picture that is
+# not a file of its own}, else null
 JS_FIRST_FRAME = """() => {
   const img = document.querySelector('.cc-static-explorer img.cc-frame');
   if (!img || !img.complete || !img.naturalWidth) return null;
   const e = performance.getEntriesByName(img.src)[0];
-  return e ? e.responseEnd : 0;
+  return {t: e ? e.responseEnd : null};
 }"""
 
 
@@ -75,9 +76,10 @@ def _visit(browser, url, throttle=False):
             "() => performance.getEntriesByType('paint').map(e => e.toJSON())")}
         page.wait_for_function(JS_WIDGETS_RENDERED, timeout=WAIT_MS)
         first_frame = None
-        if page.locator(".cc-static-explorer").count():
+        n_explorers = page.locator(".cc-static-explorer").count()
+        if n_explorers:
             page.wait_for_function(JS_FIRST_FRAME, timeout=WAIT_MS)
-            first_frame = page.evaluate(JS_FIRST_FRAME)
+            first_frame = page.evaluate(JS_FIRST_FRAME)["t"]
         page.wait_for_load_state("networkidle", timeout=WAIT_MS)
         by_url = {}
         for rid, n in wire.items():
@@ -86,7 +88,7 @@ def _visit(browser, url, throttle=False):
             by_url[u] = (w + n, d + decoded.get(rid, 0))
         return dict(by_url=by_url, wire=sum(w for w, _ in by_url.values()),
                     decoded=sum(d for _, d in by_url.values()), paint=paint,
-                    first_frame=first_frame)
+                    first_frame=first_frame, n_explorers=n_explorers)
     finally:
         context.close()
 
@@ -110,6 +112,18 @@ def test_every_page_fetches_at_most_2_mb_before_a_slider_moves(loads):
               f"{len(v['by_url'])} requests; largest: "
               + ", ".join(f"{u.rsplit('/', 1)[-1]} {_mb(w)}" for u, (w, _) in top))
     assert not heavy, f"pages over {PAGE_LOAD_MB} MB before a slider moves: {heavy}"
+
+
+def test_a_page_fetches_only_the_frames_its_explorers_show(loads):
+    # one picture, and at most one sound, per explorer: the frames the sliders
+    # do not show are fetched when a slider reaches them
+    many = {}
+    for p, v in loads.items():
+        files = [u for u in v["by_url"] if "/_static/explorer-files/" in u]
+        if len(files) > 2 * v["n_explorers"]:
+            many[p] = f"{len(files)} frame files for {v['n_explorers']} explorer(s)"
+    assert not many, f"frames fetched at load: {many}"
+    assert any(v["n_explorers"] for v in loads.values())
 
 
 @pytest.mark.parametrize("rank", range(N_HEAVIEST))

@@ -162,3 +162,21 @@ def test_page_sizes_within_budget(built_book):
     assert total <= BOOK_MB * 1e6, f"_build/html is {total / 1e6:.1f} MB (budget {BOOK_MB} MB)"
     largest = max(sizes, key=sizes.get)
     print(f"largest page {largest}: {sizes[largest] / 1e6:.1f} MB; _build/html {total / 1e6:.1f} MB")
+
+
+def test_the_book_holds_the_frame_files_its_pages_name_and_no_other(built_book):
+    # book/_ext/explorer_frames.py copies them; frames of earlier builds, kept in
+    # the cache beside them, must not swell the book
+    import sys
+    sys.path.insert(0, str(ROOT / "book" / "_ext"))
+    from explorer_frames import page_files
+
+    named = set()
+    for p in built_book.rglob("*.html"):
+        rel = p.relative_to(built_book).as_posix()
+        if not rel.startswith("_static/"):
+            named |= page_files(rel, p.read_text(encoding="utf-8"))
+    held = {p.name for p in (built_book / "_static" / "explorer-files").iterdir()}
+    assert named, "no page names an explorer frame file"
+    assert held == named, (f"{len(held - named)} file(s) no page names, "
+                           f"{len(named - held)} named but missing")
