@@ -91,17 +91,17 @@ $(STAMP_NPM): package.json package-lock.json
 # (book/_assets/ is listed in html_static_path in _config.yml).
 assets: $(STAMP_ASSETS)
 
-$(STAMP_ASSETS): $(STAMP_NPM)
+# (Makefile: a change of the files copied renews them)
+$(STAMP_ASSETS): $(STAMP_NPM) Makefile
 	rm -rf $(ASSETS)
-	mkdir -p $(ASSETS)/mathjax $(ASSETS)/requirejs $(ASSETS)/html-manager/dist
+	mkdir -p $(ASSETS)/mathjax $(ASSETS)/html-manager/dist
 	cp -R node_modules/mathjax/es5 $(ASSETS)/mathjax/es5
 	# only tex-mml-chtml.js is loaded (mathjax_path in _config.yml); the other
 	# combined builds (14 MB) are never requested, and the book has a size budget
 	cd $(ASSETS)/mathjax/es5 && rm -f tex-svg-full.js tex-mml-svg.js tex-svg.js \
 	  tex-chtml-full-speech.js mml-svg.js tex-chtml-full.js tex-chtml.js mml-chtml.js node-main.js
 	cp node_modules/mathjax/LICENSE $(ASSETS)/mathjax/
-	cp node_modules/requirejs/require.js $(ASSETS)/requirejs/
-	cp $(HTML_MANAGER)/dist/embed-amd.js $(HTML_MANAGER)/dist/embed.js.LICENSE.txt $(ASSETS)/html-manager/dist/
+	cp $(HTML_MANAGER)/dist/embed.js $(HTML_MANAGER)/dist/embed.js.LICENSE.txt $(ASSETS)/html-manager/dist/
 	cp $(HTML_MANAGER)/dist/*.woff $(HTML_MANAGER)/dist/*.woff2 $(HTML_MANAGER)/dist/*.ttf \
 	   $(HTML_MANAGER)/dist/*.eot $(HTML_MANAGER)/dist/*.svg $(ASSETS)/html-manager/dist/
 	touch $@

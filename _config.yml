@@ -97,6 +97,8 @@ sphinx:
     article_numbers: book/_ext
     api_reference: book/_ext
     explorer_frames: book/_ext
+    lazy_images: book/_ext
+    page_sounds: book/_ext
   config:
     # book/_root/index.html: the landing page at the site root, a redirect to
     # book/index.html with an empty inline icon, so that it requests nothing
@@ -124,6 +126,8 @@ sphinx:
       - sphinx.ext.napoleon
       - api_reference          # book/_ext: links to re-exported names (clarinet_core.gamma_st)
       - explorer_frames        # book/_ext: the explorers' pictures and sounds, into _static/
+      - lazy_images            # book/_ext: figures fetched when a reader scrolls near them
+      - page_sounds            # book/_ext: the chapters' sounds as Ogg Vorbis files
     # API reference: members in the order of the source, numpy-style
     # sections (Parameters, Returns...) as field lists whose types are plain
     # text (no cross-reference to numpy's or mpmath's classes: the book is
@@ -173,13 +177,15 @@ sphinx:
       tex:
         tags: ams
         inlineMath: [["\\(", "\\)"], ["$", "$"]]
-    # Deferred (run in this order once the page is parsed), so that the page
-    # paints before the widget manager (3.6 MB) has arrived; the manager
-    # renders the widgets on the window's load event, which waits for them.
+    # html-manager's embed.js (1.9 MB; the built-in widgets, without
+    # require.js) rather than embed-amd.js (3.6 MB; it also carries the
+    # widgets of ipywidgets 7, which the book does not use). Deferred (run in
+    # this order once the page is parsed), so that the page paints before
+    # the widget manager has arrived; the manager renders the widgets on the
+    # window's load event, which waits for them.
     nb_ipywidgets_js:
       offline-widgets-shim.js: {defer: defer}
-      requirejs/require.js: {defer: defer}
-      html-manager/dist/embed-amd.js: {defer: defer}
+      html-manager/dist/embed.js: {defer: defer}
     # Colour mode of the theme (pydata-sphinx-theme reads it from
     # html_context; without it the page logs "invalid theme mode"): "auto"
     # follows the reader's OS preference (prefers-color-scheme) until the
