@@ -18,7 +18,9 @@ handle, press the arrow key; then
 
 Also: each page's HTML file <= 2 MB (the pictures and sounds are files of
 their own, fetched when a slider reaches them; what a page fetches before a
-slider moves is ``test_light_pages.py``), the whole ``_build/html`` <= 80 MB.
+slider moves is ``test_light_pages.py``); the whole ``_build/html`` <= 60 MB
+(48 MB when this budget was set), holding the frame files that the pages
+name and no other.
 
 Waits are on conditions with timeouts (no sleeps).
 """
@@ -150,7 +152,7 @@ def test_static_explorers_answer_their_sliders(browser, book_server, page_name):
 
 
 PAGE_MB = 2
-BOOK_MB = 80
+BOOK_MB = 60
 
 
 def test_page_sizes_within_budget(built_book):
