@@ -1,4 +1,4 @@
-"""The explorers of the built HTML book answer their sliders with no kernel (issue 10 §1).
+"""The explorers of the built HTML book answer their sliders with no kernel.
 
 chromium (offline, see conftest) visits every page of ``_toc.yml``.  Every
 explorer of a chapter must be a static one (class ``cc-static-explorer``,
@@ -16,7 +16,11 @@ handle, press the arrow key; then
   before it (the initial position);
 * a sound or numbers under the picture are part of the frame shown.
 
-Also: each page <= 10 MB, the whole ``_build/html`` <= 80 MB (issue 10).
+Also: each page's HTML file <= 2 MB (the pictures and sounds are files of
+their own, fetched when a slider reaches them; what a page fetches before a
+slider moves is ``test_light_pages.py``); the whole ``_build/html`` <= 60 MB
+(48 MB when this budget was set), holding the frame files that the pages
+name and no other.
 
 Waits are on conditions with timeouts (no sleeps).
 """
@@ -147,8 +151,8 @@ def test_static_explorers_answer_their_sliders(browser, book_server, page_name):
         context.close()
 
 
-PAGE_MB = 10
-BOOK_MB = 80
+PAGE_MB = 2
+BOOK_MB = 60
 
 
 def test_page_sizes_within_budget(built_book):
@@ -160,3 +164,21 @@ def test_page_sizes_within_budget(built_book):
     assert total <= BOOK_MB * 1e6, f"_build/html is {total / 1e6:.1f} MB (budget {BOOK_MB} MB)"
     largest = max(sizes, key=sizes.get)
     print(f"largest page {largest}: {sizes[largest] / 1e6:.1f} MB; _build/html {total / 1e6:.1f} MB")
+
+
+def test_the_book_holds_the_frame_files_its_pages_name_and_no_other(built_book):
+    # book/_ext/explorer_frames.py copies them; frames of earlier builds, kept in
+    # the cache beside them, must not swell the book
+    import sys
+    sys.path.insert(0, str(ROOT / "book" / "_ext"))
+    from explorer_frames import page_files
+
+    named = set()
+    for p in built_book.rglob("*.html"):
+        rel = p.relative_to(built_book).as_posix()
+        if not rel.startswith("_static/"):
+            named |= page_files(rel, p.read_text(encoding="utf-8"))
+    held = {p.name for p in (built_book / "_static" / "explorer-files").iterdir()}
+    assert named, "no page names an explorer frame file"
+    assert held == named, (f"{len(held - named)} file(s) no page names, "
+                           f"{len(named - held)} named but missing")
