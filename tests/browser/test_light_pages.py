@@ -93,9 +93,12 @@ def _visit(browser, url, throttle=False):
         context.close()
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def loads(browser, compressing_book_server):
-    """``{page: visit}`` of every page of the table of contents (no throttling)."""
+    """``{page: visit}`` of every page of the table of contents (no throttling).
+
+    Session-scoped: a worker that runs other modules' tests between the two tests
+    that read it would otherwise visit every page twice (about 135 s each)."""
     return {p: _visit(browser, f"{compressing_book_server}/{p}.html") for p in PAGES}
 
 
