@@ -69,13 +69,21 @@ venv: $(STAMP_REQ) $(STAMP_PKG) $(STAMP_KERNEL)
 $(VPY):
 	$(PYTHON) -m venv $(VENV)
 
+# The pinned requirements are installed by uv (itself pinned, installed by the
+# venv's pip): the same versions from the same index as `pip install -r`, in
+# seconds where pip takes a minute and a half.  uv compiles no bytecode at
+# install; each module is compiled on its first import.
+UV_VERSION := 0.13.15
+UV := $(VBIN)/uv
+
 $(STAMP_REQ): requirements.txt | $(VPY)
-	$(VPY) -m pip install -r requirements.txt
+	$(VPY) -m pip install -q uv==$(UV_VERSION)
+	$(UV) pip install --python $(VPY) -r requirements.txt
 	touch $@
 
 # Editable install: later edits of clarinet_core/ need no reinstall.
 $(STAMP_PKG): pyproject.toml $(STAMP_REQ)
-	$(VPY) -m pip install -e .
+	$(UV) pip install --python $(VPY) -e .
 	touch $@
 
 # Kernelspec "python3" inside .venv (used by nbconvert, nbval, jupyter-book).
@@ -207,15 +215,16 @@ unit-tests: setup format-check import-contract
 
 # Real clients (tests/browser/, marker `browser`): Playwright + Debian
 # chromium on the built book served from 127.0.0.1, and a JupyterLab session
-# (run all, move a slider). Needs _build/html (`make html`); with
+# (run all, move a slider), on $(TEST_WORKERS) workers that share each page visit
+# (conftest.once_per_run). Needs _build/html (`make html`); with
 # BROWSER_TESTS_REQUIRED=1 a missing book or chromium is a failure, not a skip.
 # Chromium: the one `make chromium` checked ($CHROMIUM, else `chromium` on
 # PATH), exported as $CHROMIUM (read by tests/browser/conftest.py).
 browser-tests: chromium setup
 	@t0=$$(date +%s); rc=0; \
 	CHROMIUM="$${CHROMIUM:-$$(command -v chromium)}"; export CHROMIUM; \
-	BROWSER_TESTS_REQUIRED=1 $(VPY) -m pytest tests/browser -m browser -rs --durations=5 \
-	  -n $(TEST_WORKERS) --dist loadgroup || rc=$$?; \
+	BROWSER_TESTS_REQUIRED=1 $(VPY) -m pytest tests/browser -m browser -rs --durations=10 \
+	  -n $(TEST_WORKERS) || rc=$$?; \
 	echo "browser tests: exit $$rc in $$(( $$(date +%s) - t0 )) s"; exit $$rc
 
 NBVAL_OPTS := --nbval-lax --nbval-current-env --nbval-cell-timeout=600 book/
@@ -225,11 +234,13 @@ nbval: setup
 
 # nbval in the book's static-explorer mode, keeping each executed chapter
 # (outputs and widget state) in $(NB_CACHE) for `make html REUSE_EXECUTED=1`
-# (tests/plugins/nbval_cache.py).
+# (tests/plugins/nbval_cache.py).  The chapters run on $(TEST_WORKERS) workers,
+# each chapter whole on one (--dist loadfile: one kernel runs all its cells).
 nbval-for-book: setup
 	rm -rf $(NB_CACHE)
 	CLARINET_STATIC_EXPLORERS=1 CLARINET_NBVAL_CACHE=$(NB_CACHE) \
-	  PYTHONPATH=tests/plugins $(VPY) -m pytest -p nbval_cache $(NBVAL_OPTS)
+	  PYTHONPATH=tests/plugins $(VPY) -m pytest -p nbval_cache -n $(TEST_WORKERS) \
+	  --dist loadfile $(NBVAL_OPTS)
 
 # ------------------------------------------------------------- notebooks --
 

@@ -80,3 +80,32 @@ def test_a_failing_chapter_is_not_kept(tmp_path):
     assert proc.returncode != 0
     with pytest.raises(KeyError):
         jupyter_cache.get_cache(str(cache)).match_cache_notebook(nb)
+
+
+def test_chapters_run_on_two_workers_are_all_kept(tmp_path):
+    # `make nbval-for-book` runs the chapters on pytest-xdist workers: each worker
+    # writes the chapters it ran into the one cache
+    jupyter_cache = pytest.importorskip("jupyter_cache")
+    pytest.importorskip("xdist")
+    nbs = []
+    for k in range(3):
+        nb = nbformat.v4.new_notebook()
+        nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
+                                     "language": "python"}
+        nb.cells = [nbformat.v4.new_code_cell(f"print({k} * 7)")]
+        nbformat.write(nb, tmp_path / f"chapter{k}.ipynb")
+        nbs.append(nb)
+    cache = tmp_path / "cache"
+    env = dict(os.environ, CLARINET_NBVAL_CACHE=str(cache),
+               PYTHONPATH=str(ROOT / "tests" / "plugins"))
+    proc = subprocess.run(
+        [sys.executable, "-m", "pytest", "-p", "nbval_cache", "--nbval-lax",
+         "--nbval-current-env", "-q", "-p", "no:cacheprovider", "-n", "2",
+         "--dist", "loadfile", *[f"chapter{k}.ipynb" for k in range(3)]],
+        cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "nbval-cache: 3 executed notebook(s) kept" in proc.stdout, proc.stdout
+    c = jupyter_cache.get_cache(str(cache))
+    for k, nb in enumerate(nbs):
+        _, merged = c.merge_match_into_notebook(nb)
+        assert merged.cells[0].outputs[0].text == f"{k * 7}\n"

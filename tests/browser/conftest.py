@@ -16,6 +16,12 @@
   (``WIDTHS``), shared by every module: each module registers the scripts it
   needs with ``page_script(name, js, arg)``, and the first test that asks for
   a page loads it once and evaluates every registered script on it.
+* ``once_per_run(key, compute)``: ``compute()`` run once per test run, also
+  when the tests are spread over pytest-xdist workers: the first worker that
+  asks computes and stores the result (JSON) in a directory every worker of
+  the run shares, under a file lock; the others read it.  ``visit`` stores
+  each page visit this way, so a page is loaded once per width in the whole
+  run, whichever worker its tests land on.
 
 Run: ``.venv/bin/python -m pytest tests/browser -m browser`` after
 ``make html`` (``make test`` does this after the book build).
@@ -28,9 +34,12 @@ import os
 import shutil
 import socket
 import threading
+import zlib
 from pathlib import Path
 
 import pytest
+
+from shared_results import run_once
 
 ROOT = Path(__file__).resolve().parents[2]
 HTML_DIR = ROOT / "_build" / "html"
@@ -184,6 +193,28 @@ def book_server(built_book):
     yield from _serve(built_book, _QuietHandler)
 
 
+# ------------------------------------------- results shared by workers --
+
+@pytest.fixture(scope="session")
+def shared_dir(tmp_path_factory) -> Path:
+    """A directory of this test run shared by all its pytest-xdist workers.
+
+    A worker's base temporary directory is ``<run's>/popen-gwN``; its parent is
+    the run's own, made new for every run, so nothing is read from an earlier run.
+    Without xdist it is the run's base temporary directory itself."""
+    base = tmp_path_factory.getbasetemp()
+    d = (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "shared-results"
+    d.mkdir(exist_ok=True)
+    return d
+
+
+@pytest.fixture(scope="session")
+def once_per_run(shared_dir):
+    """``once_per_run(key, compute)``: ``compute()``'s JSON result, computed once in
+    the whole run (:func:`shared_results.run_once`)."""
+    return functools.partial(run_once, shared_dir)
+
+
 # --------------------------------------------------------------- browser --
 
 @pytest.fixture(scope="session")
@@ -266,39 +297,47 @@ def visible_scrollbar_browser(playwright_instance):
 
 
 @pytest.fixture(scope="session")
-def visit(visible_scrollbar_browser, book_server):
+def visit(visible_scrollbar_browser, book_server, once_per_run):
     """``visit(page, width, script)``: what ``script`` returned on the page.
 
-    Each page is loaded once per width, as a reader sees it once it has
-    settled (MathJax typeset, widgets rendered, every image loaded, even the
-    lazy ones), and every script registered with :func:`page_script` runs on
-    that one load.
+    Each page is loaded once per width in the whole run (``once_per_run``), as a
+    reader sees it once it has settled (MathJax typeset, widgets rendered, every
+    image loaded, even the lazy ones), and every script registered with
+    :func:`page_script` runs on that one load.  Every module registers its
+    scripts at import, so each worker knows them all before its first visit.
     """
     from playwright.sync_api import TimeoutError as PWTimeout
 
     cache: dict[tuple[str, str], dict] = {}
 
+    def load(page_name: str, width: str) -> dict:
+        ctx = visible_scrollbar_browser.new_context(service_workers="block", **WIDTHS[width])
+        try:
+            page = ctx.new_page()
+            page.goto(f"{book_server}/{page_name}.html", wait_until="load", timeout=WAIT_MS)
+            state = page.evaluate(JS_MATHJAX_DONE)
+            assert state in ("ok", "no math"), state
+            page.wait_for_function(JS_WIDGETS_RENDERED, timeout=WAIT_MS)
+            page.evaluate("() => [...document.images].forEach(i => { i.loading = 'eager'; })")
+            try:
+                page.wait_for_load_state("networkidle", timeout=WAIT_MS)
+            except PWTimeout:
+                pass
+            page.wait_for_function("() => [...document.images].every(i => i.complete)",
+                                   timeout=WAIT_MS)
+            return {name: page.evaluate(js) if arg is None else page.evaluate(js, arg)
+                    for name, (js, arg) in sorted(PAGE_SCRIPTS.items())}
+        finally:
+            ctx.close()
+
     def get(page_name: str, width: str, script: str):
         key = (page_name, width)
         if key not in cache:
-            ctx = visible_scrollbar_browser.new_context(service_workers="block", **WIDTHS[width])
-            try:
-                page = ctx.new_page()
-                page.goto(f"{book_server}/{page_name}.html", wait_until="load", timeout=WAIT_MS)
-                state = page.evaluate(JS_MATHJAX_DONE)
-                assert state in ("ok", "no math"), state
-                page.wait_for_function(JS_WIDGETS_RENDERED, timeout=WAIT_MS)
-                page.evaluate("() => [...document.images].forEach(i => { i.loading = 'eager'; })")
-                try:
-                    page.wait_for_load_state("networkidle", timeout=WAIT_MS)
-                except PWTimeout:
-                    pass
-                page.wait_for_function("() => [...document.images].every(i => i.complete)",
-                                       timeout=WAIT_MS)
-                cache[key] = {name: page.evaluate(js) if arg is None else page.evaluate(js, arg)
-                              for name, (js, arg) in PAGE_SCRIPTS.items()}
-            finally:
-                ctx.close()
+            # the scripts' names in the key: a run whose workers registered other
+            # scripts (they collect the same modules, so they do not) shares nothing
+            scripts = zlib.crc32(",".join(sorted(PAGE_SCRIPTS)).encode())
+            cache[key] = once_per_run(f"visit-{page_name}-{width}-{scripts:08x}",
+                                      lambda: load(page_name, width))
         return cache[key][script]
 
     return get

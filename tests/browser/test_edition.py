@@ -41,8 +41,8 @@ from test_reading import ARTICLE_LABELS, PAGES
 
 from clarinet_core.book import article
 
-# one worker visits the pages for all the checks that share the visit (conftest.visit)
-pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("page-visits")]
+# each page is visited once per width in the whole run, for every check that reads it (conftest.visit)
+pytestmark = pytest.mark.browser
 
 JS_EDITION = r"""() => {
   const art = document.querySelector('article.bd-article') || document.querySelector('main');

@@ -27,8 +27,8 @@ import pytest
 from conftest import WIDTHS, page_script
 from test_reading import PAGES
 
-# one worker visits the pages for all the checks that share the visit (conftest.visit)
-pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("page-visits")]
+# each page is visited once per width in the whole run, for every check that reads it (conftest.visit)
+pytestmark = pytest.mark.browser
 
 JS_IMAGES = r"""() => {
   const art = document.querySelector('article.bd-article') || document.querySelector('main');

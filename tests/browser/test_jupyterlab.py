@@ -1,6 +1,6 @@
 """A real JupyterLab session driven by chromium, as a person would use it.
 
-One JupyterLab server on 127.0.0.1 (free port, token set here, temporary
+One JupyterLab server per test worker on 127.0.0.1 (free port, token set here, temporary
 config/settings/workspaces/runtime/data directories, a copy of ``book/`` as
 root so nothing in the repository is written) serves the tests.  For each
 chosen chapter: open the notebook, wait until the status bar shows the
@@ -35,8 +35,10 @@ import pytest
 
 from conftest import ROOT, closed_port, skip_or_fail
 
-# one JupyterLab server, on one worker
-pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("jupyterlab")]
+# One JupyterLab server per pytest-xdist worker (the ``lab`` fixture is
+# session-scoped): the chapters are spread over the workers, and a server starts
+# in a few seconds, far less than one chapter's Run All.
+pytestmark = pytest.mark.browser
 
 # Every chapter with an explorer (issue 10 §2), from the notebook sources:
 # chapter -> index (0-based, in page order) of the explorer whose first

@@ -18,11 +18,13 @@ has arrived is printed beside it.
 """
 from __future__ import annotations
 
+import os
+
 import pytest
 
 from conftest import toc_pages
 
-pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("light_pages")]
+pytestmark = pytest.mark.browser
 
 PAGES = toc_pages()
 PAGE_LOAD_MB = 2.0
@@ -94,12 +96,18 @@ def _visit(browser, url, throttle=False):
 
 
 @pytest.fixture(scope="session")
-def loads(browser, compressing_book_server):
+def loads(browser, compressing_book_server, once_per_run):
     """``{page: visit}`` of every page of the table of contents (no throttling).
 
-    Session-scoped: a worker that runs other modules' tests between the two tests
-    that read it would otherwise visit every page twice (about 135 s each)."""
-    return {p: _visit(browser, f"{compressing_book_server}/{p}.html") for p in PAGES}
+    Each page is visited once in the whole run (``once_per_run``), whichever
+    worker asks.  Workers go through the pages in opposite orders, so that two of
+    them share the visits instead of waiting for each other's."""
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "gw0")
+    order = PAGES if int(worker.removeprefix("gw") or 0) % 2 == 0 else PAGES[::-1]
+    out = {p: once_per_run(f"light-{p}",
+                           lambda p=p: _visit(browser, f"{compressing_book_server}/{p}.html"))
+           for p in order}
+    return {p: out[p] for p in PAGES}
 
 
 def _mb(n):

@@ -63,8 +63,8 @@ import pytest
 
 from conftest import JS_MATHJAX_DONE, JS_WIDGETS_RENDERED, WAIT_MS, WIDTHS, page_script, toc_pages
 
-# one worker visits the pages for all the checks that share the visit (conftest.visit)
-pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("page-visits")]
+# each page is visited once per width in the whole run, for every check that reads it (conftest.visit)
+pytestmark = pytest.mark.browser
 
 PAGES = toc_pages()
 TOLERANCE_PX = 2

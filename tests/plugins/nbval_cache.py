@@ -26,6 +26,7 @@ from __future__ import annotations
 import base64
 import copy
 import os
+import time
 from pathlib import Path
 
 import pytest
@@ -35,8 +36,15 @@ ENV_VAR = "CLARINET_NBVAL_CACHE"
 
 def pytest_configure(config):
     path = os.environ.get(ENV_VAR, "").strip()
-    if path:
-        config.pluginmanager.register(_Recorder(Path(path)), "clarinet-nbval-cache")
+    if not path:
+        return
+    if not hasattr(config, "workerinput"):
+        # the process that starts pytest-xdist's workers (or the only one) makes
+        # the cache, so that two workers never both create its database
+        from jupyter_cache import get_cache
+
+        get_cache(path).list_cache_records()
+    config.pluginmanager.register(_Recorder(Path(path)), "clarinet-nbval-cache")
 
 
 class _Notebook:
@@ -157,16 +165,26 @@ class _Recorder:
         from jupyter_cache import get_cache
         from jupyter_cache.base import CacheBundleIn
 
+        from sqlalchemy.exc import OperationalError
+
         path = Path(str(rec.nb_file.fspath))
-        cache = get_cache(str(self.cache_path))
-        cache.cache_notebook_bundle(
-            CacheBundleIn(rec.executed(), str(path), data={"executed_by": "nbval"}),
-            check_validity=False,
-            overwrite=True,
-        )
+        bundle = CacheBundleIn(rec.executed(), str(path), data={"executed_by": "nbval"})
+        # pytest-xdist workers share the cache: a write can meet the other's lock
+        for attempt in range(20):
+            try:
+                get_cache(str(self.cache_path)).cache_notebook_bundle(
+                    bundle, check_validity=False, overwrite=True)
+                break
+            except OperationalError:
+                if attempt == 19:
+                    raise
+                time.sleep(0.5)
         self.cached.append(path.name)
 
     def pytest_terminal_summary(self, terminalreporter):
+        # read from the cache: under pytest-xdist the notebooks ran in the workers
+        from jupyter_cache import get_cache
+
+        n = len(get_cache(str(self.cache_path)).list_cache_records())
         terminalreporter.write_line(
-            f"nbval-cache: {len(self.cached)} executed notebook(s) kept in {self.cache_path}"
-        )
+            f"nbval-cache: {n} executed notebook(s) kept in {self.cache_path}")

@@ -1,0 +1,62 @@
+"""``tests/browser/shared_results.run_once``: one computation per key in a run,
+whatever the number of processes that ask at once."""
+from __future__ import annotations
+
+import json
+import multiprocessing
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "browser"))
+from shared_results import run_once  # noqa: E402
+
+
+def _ask(directory, log, key):
+    def compute():
+        with open(log, "a") as f:           # one line per computation
+            f.write("computed\n")
+        time.sleep(0.3)                     # long enough for the others to ask meanwhile
+        return {"pages": [1, 2], "key": key}
+
+    return run_once(directory, key, compute)
+
+
+def _worker(directory, log, key, out):
+    out.put(_ask(directory, log, key))
+
+
+def test_four_processes_asking_at_once_compute_once(tmp_path):
+    # four processes ask for the same key together: one computes, three read
+    log = tmp_path / "log"
+    ctx = multiprocessing.get_context("fork")
+    out = ctx.Queue()
+    procs = [ctx.Process(target=_worker, args=(tmp_path, log, "visit-a/b", out))
+             for _ in range(4)]
+    for p in procs:
+        p.start()
+    results = [out.get(timeout=30) for _ in procs]
+    for p in procs:
+        p.join(timeout=30)
+    assert log.read_text().count("computed") == 1
+    assert results == [{"pages": [1, 2], "key": "visit-a/b"}] * 4
+
+
+def test_each_key_is_computed_on_its_own(tmp_path):
+    log = tmp_path / "log"
+    assert _ask(tmp_path, log, "one")["key"] == "one"
+    assert _ask(tmp_path, log, "two")["key"] == "two"
+    assert _ask(tmp_path, log, "one")["key"] == "one"
+    assert log.read_text().count("computed") == 2
+
+
+def test_a_failed_computation_stores_nothing(tmp_path):
+    def fail():
+        raise RuntimeError("page did not load")
+
+    with pytest.raises(RuntimeError):
+        run_once(tmp_path, "k", fail)
+    assert run_once(tmp_path, "k", lambda: [3]) == [3]
+    assert json.loads((tmp_path / "k.json").read_text()) == [3]
