@@ -180,7 +180,8 @@ def _defaults(func):
 
 
 @pytest.mark.parametrize("name", ["lossy_dyn_bif", "lossy_onset_table", "lossy_static_diagram",
-                                  "openwind_convergence", "openwind_stiff_reed",
+                                  "openwind_convergence", "openwind_start",
+                                  "openwind_stiff_reed",
                                   "openwind_reed", "openwind_bore", "attack_comparison",
                                   "threshold_vs_tau", "closing_numbers", "threshold_atlas"])
 def test_beyond_article_cases_are_the_defaults_of_their_functions(name):
@@ -232,6 +233,7 @@ def test_beyond_article_case_is_computed_once(name, args, kwargs):
 
 _SMALL_OPENWIND = [
     ("openwind_convergence", dict(eps_values=(0.02,), meshes=("coarse",), gamma_end=0.4)),
+    ("openwind_start", dict(eps_values=(0.02,), meshes=("coarse",), gamma_end=0.4, at=0.3)),
     ("openwind_stiff_reed", dict(eps=0.02, mesh="coarse", gamma_end=0.4)),
     ("openwind_reed", dict(freqs=(20e3,), qs=(0.5,), eps=0.02, mesh="coarse", gamma_end=0.4)),
     ("openwind_bore", dict(eps_values=(0.02,), effects=("lossless",), mesh="coarse",

@@ -76,6 +76,54 @@ def test_map_signal_phase_is_the_articles_map():
 # --------------------------------------------------------------------------
 # onset and envelope
 # --------------------------------------------------------------------------
+def test_smooth_step_is_symmetric_and_flat_at_its_ends():
+    # definition f(u)/(f(u)+f(1-u)), f(u) = exp(-1/u): S(u) + S(1-u) = 1, S(1/2) = 1/2,
+    # and S(1e-2) = exp(-100)/(exp(-100)+exp(-1/0.99)) ~ 1e-43 (every derivative is 0 at u = 0)
+    u = np.array([0.1, 0.3, 0.45])
+    np.testing.assert_allclose(ts.smooth_step(u) + ts.smooth_step(1 - u), 1.0, rtol=0, atol=1e-15)
+    assert ts.smooth_step(0.5) == pytest.approx(0.5, abs=1e-15)
+    assert ts.smooth_step(1e-2) == pytest.approx(math.exp(-100) / (math.exp(-100) + math.exp(-1 / 0.99)))
+    assert ts.smooth_step(-1.0) == 0.0 and ts.smooth_step(2.0) == 1.0
+
+
+def test_ramp_gamma_is_the_linear_ramp_after_the_rise():
+    # γ(t) = γ0 S(t/(rise τ)) + ε t/τ: 0 at t = 0, γ0 + ε t/τ once t >= rise τ
+    tau, g0, eps = 2e-3, 0.1, 0.01
+    t = np.array([0.1, 0.5, 3.0]) * tau
+    np.testing.assert_allclose(ts.ramp_gamma(t, g0, eps, tau, rise=0.1), g0 + eps * t / tau,
+                               rtol=0, atol=1e-15)
+    assert ts.ramp_gamma(0.0, g0, eps, tau, rise=0.1) == 0.0
+    assert ts.ramp_gamma(0.0, g0, eps, tau, rise=0.0) == g0
+
+
+def test_map_signal_rise_changes_only_the_first_phases_of_the_first_round_trip():
+    # after the rise γ(t) is the step's: the phases s >= rise τ are the same map
+    # iterations, the phases s < rise τ start from a lower γ
+    n_phase, rise = 20, 0.1
+    a = ts.map_signal(0.5, 0.01, 0.1, 30.0, 1.0, n_phase=n_phase)
+    b = ts.map_signal(0.5, 0.01, 0.1, 30.0, 1.0, n_phase=n_phase, rise=rise)
+    xa, xb = a[2].reshape(-1, n_phase), b[2].reshape(-1, n_phase)
+    late = np.arange(n_phase) / n_phase >= rise
+    np.testing.assert_array_equal(xa[:, late], xb[:, late])
+    assert np.all(xa[0, ~late] != xb[0, ~late])
+
+
+def test_high_frequency_ripple_finds_a_sine_on_a_slow_wave():
+    # a period-doubled square wave (sign flip every round trip) on a slow drift, plus
+    # 1e-6 at 50 kHz: the ripple is the sine, 50 kHz and 1e-6 within 10 % (the moving
+    # average over W = τ/40 = 73 µs leaves A |1 - sinc(f W)|, 1.08e-6 here)
+    tau, dt = 2.9e-3, 1e-6
+    t = np.arange(0, 20 * tau, dt)
+    k = np.floor(t / tau)
+    slow = 0.01 * t / tau + 1e-3 * (-1.0) ** k
+    v = slow + 1e-6 * np.sin(2 * np.pi * 50e3 * t)
+    r = ts.high_frequency_ripple(t, v, tau, 0.1 + 0.01 * t / tau, at=0.15)
+    assert r["amplitude"] == pytest.approx(1e-6, rel=0.1)
+    assert r["frequency"] == pytest.approx(50e3, rel=0.01)
+    assert ts.high_frequency_ripple(t, slow, tau, 0.1 + 0.01 * t / tau, at=0.15)["amplitude"] \
+        < 1e-9
+
+
 def test_onset_interpolates_the_crossing():
     t = np.arange(0, 10.0, 1.0)
     p = np.where(t < 5, 0.0, 1.0)            # jumps from 0 to 1 between t=4 and t=5
@@ -139,6 +187,15 @@ def test_refining_the_mesh_reduces_the_difference():
     assert abs(r_fine.onset_gamma - g_map) < abs(r_coarse.onset_gamma - g_map)
 
 
+def test_a_smooth_rise_leaves_less_ripple_than_a_step():
+    # medium mesh, ε = 0.02: measured 3.4e-4 after a step, 3.1e-5 after the rise of
+    # RISE_ROUND_TRIPS (the step's high frequencies stay in the bore)
+    from clarinet_core.experiments.cases.openwind_comparison import _run_ripple
+    kw = dict(eps=0.02, gamma_end=0.5, l_ele=0.05, order=4)
+    step, rise = (td.run(rise=r, **kw) for r in (0.0, ts.RISE_ROUND_TRIPS))
+    assert _run_ripple(rise, 0.3)["amplitude"] < 0.3 * _run_ripple(step, 0.3)["amplitude"]
+
+
 # --------------------------------------------------------------------------
 # cache and validation
 # --------------------------------------------------------------------------
@@ -158,7 +215,7 @@ def test_cache_key_depends_on_every_parameter():
     base = td.RunParams()
     changed = dict(zeta=0.4, eps=0.02, gamma0=0.2, gamma_end=0.7, length=0.6, radius=0.008,
                    kappa=0.5, pulsation=1e4, qfactor=2.0, l_ele=0.1, order=6,
-                   losses="diffrepr", radiation="unflanged", temperature=20.0)
+                   losses="diffrepr", radiation="unflanged", temperature=20.0, rise=0.1)
     assert set(changed) == {f.name for f in dataclasses.fields(base)}
     keys = {key(base)} | {key(dataclasses.replace(base, **{k: v})) for k, v in changed.items()}
     assert len(keys) == 1 + len(changed)
@@ -168,7 +225,8 @@ def test_cache_key_depends_on_every_parameter():
 @pytest.mark.parametrize("kw, name", [
     ({"zeta": 1.2}, "zeta"), ({"eps": 0.0}, "eps"), ({"gamma_end": 0.05}, "gamma_end"),
     ({"order": 0}, "order"), ({"losses": True}, "losses"), ({"radiation": "open"}, "radiation"),
-    ({"l_ele": 5.0}, "l_ele"), ({"qfactor": -1.0}, "qfactor")])
+    ({"l_ele": 5.0}, "l_ele"), ({"qfactor": -1.0}, "qfactor"), ({"rise": -0.1}, "rise"),
+    ({"rise": 0.6}, "rise")])
 def test_bad_parameters_are_named(kw, name):
     with pytest.raises(ValueError, match=name):
         td.RunParams(**kw).validate()
@@ -330,12 +388,35 @@ def test_T08_verdict_follows_the_lossy_map_error(monkeypatch, err, ok):
     from clarinet_core.experiments import cases as X
     from clarinet_core.book.claims._registry import DIFFERS, REPRODUCED
     monkeypatch.setattr(X, "openwind_bore_lossy", lambda **kw: _synthetic_lossy(err))
-    # the verdict reads the lossy errors only; the mesh study (openwind runs on
-    # four meshes, minutes when not cached) only adds a caution to the note
-    monkeypatch.setattr(X, "openwind_convergence", lambda **kw: {"eps": ()})
+    # the verdict reads the lossy errors only; the study of the start (openwind runs on
+    # three meshes, minutes when not cached) only adds a caution to the note
+    monkeypatch.setattr(X, "openwind_start", lambda **kw: {"eps": (), "rows": [], "meshes": ()})
     c = CT.claim_T08()
     assert c.verdict == (REPRODUCED if ok else DIFFERS)
     assert c.computed == max(err, key=abs)
+
+
+def _synthetic_start(onsets_step, eps=0.005):
+    meshes = ("fine", "finer", "converged")
+    rows = [{"eps": eps, "mesh": m, "l_ele": 0.01, "order": 6, "n_dof": 100 * (k + 1),
+             "onset_step": v} for k, (m, v) in enumerate(zip(meshes, onsets_step))]
+    return {"eps": (eps,), "rows": rows, "meshes": meshes}
+
+
+@pytest.mark.parametrize("onsets_step, caution", [
+    ((0.6377, 0.6450, 0.6557), True),      # last step +0.0107 > 5e-4
+    ((0.6610, 0.6612, 0.6612), False),     # last step 0
+])
+def test_T08_cautions_when_the_step_start_is_not_converged(monkeypatch, onsets_step, caution):
+    from clarinet_core.book.claims import timedomain as CT
+    from clarinet_core.experiments import cases as X
+    monkeypatch.setattr(X, "openwind_bore_lossy",
+                        lambda **kw: _synthetic_lossy([0.001, -0.002, 0.003]))
+    monkeypatch.setattr(X, "openwind_start", lambda **kw: _synthetic_start(onsets_step))
+    note = CT.claim_T08().note
+    assert ("Caution" in note) is caution
+    if caution:
+        assert "ε = 0.005 (last refinement +0.0107)" in note
 
 
 def test_bore_lossy_case_uses_the_bore_study_runs():
@@ -372,7 +453,8 @@ def _synthetic_convergence(onsets, eps=0.005, map_onset=0.66):
     from clarinet_core.experiments import cases as X
     rows = [{"eps": eps, "mesh": m, "l_ele": 0.1, "order": 4, "n_dof": 10 * (k + 1),
              "onset": v} for k, (m, v) in enumerate(zip(X.MESH_SEQUENCE, onsets))]
-    return {"rows": rows, "maps": {eps: {"onset_signal": map_onset, "gamma_dt": 0.63}},
+    return {"rows": rows, "maps": {eps: {"onset_signal": map_onset, "gamma_dt": 0.63,
+                                         "rise": 0.1}},
             "eps": (eps,), "meshes": X.MESH_SEQUENCE, "runs": {}}
 
 

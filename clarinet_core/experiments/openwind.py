@@ -59,7 +59,8 @@ import numpy as np
 from clarinet_core.numerics.arith import (check_lam, check_positive, check_range,
                                           check_zeta)
 from clarinet_core.experiments.time_signals import (SAMPLES_PER_ROUND_TRIP, deviation,
-                                                    onset, round_trip_envelope,
+                                                    onset, ramp_gamma,
+                                                    round_trip_envelope, smooth_step,
                                                     waves_from_pressure_flow)
 from clarinet_core.experiments.cache import cached
 from clarinet_core.experiments.paths import cache_root
@@ -169,6 +170,11 @@ class RunParams:
     gamma0, gamma_end : float
         The ramp ``γ(t) = γ_0 + ε t/τ`` runs from γ_0 to γ_end (end of the run),
         0 <= γ_0 < γ_end <= 1.2.
+    rise : float
+        The mouth pressure rises from 0 to γ_0 in ``rise`` round trips
+        (:func:`clarinet_core.experiments.time_signals.ramp_gamma`), in [0, 0.5];
+        0 (the default) is a step at t = 0.  The convergence study uses
+        :data:`~clarinet_core.experiments.time_signals.RISE_ROUND_TRIPS`.
     length, radius : float
         Cylinder length (m, in [0.1, 2]) and radius (m, in [1 mm, 2 cm]).
     kappa, pulsation, qfactor : float
@@ -188,6 +194,7 @@ class RunParams:
     eps: float = 0.01
     gamma0: float = 0.1
     gamma_end: float = 0.8
+    rise: float = 0.0
     length: float = 0.5
     radius: float = 0.007
     kappa: float = QUASI_STATIC_REED["kappa"]
@@ -206,6 +213,7 @@ class RunParams:
         check_range("gamma0", self.gamma0, 0.0, 1.0)
         check_range("gamma_end", self.gamma_end, float(self.gamma0), 1.2,
                     lo_open=True)
+        check_range("rise", self.rise, 0.0, 0.5)
         check_range("length", self.length, 0.1, 2.0)
         check_range("radius", self.radius, 1e-3, 2e-2)
         check_range("kappa", self.kappa, 0.0, 10.0)
@@ -230,6 +238,10 @@ class RunParams:
     def tau(self):
         """Round-trip time 2L/c (s)."""
         return round_trip_time(self.length, self.temperature)
+
+    def gamma(self, t):
+        """γ(t) of the run (s -> dimensionless), the rise included."""
+        return ramp_gamma(t, self.gamma0, self.eps, self.tau, self.rise)
 
     @property
     def duration(self):
@@ -263,7 +275,7 @@ class Run:
     t : ndarray
         Uniform time grid (s), :data:`SAMPLES_PER_ROUND_TRIP` per round trip.
     gamma : ndarray
-        γ(t) of the ramp.
+        γ(t) of the ramp (the rise at the start included).
     p, u : ndarray
         Mouthpiece pressure over the closing pressure, and flow into the bore
         times ``Z_c`` over the closing pressure (resampled on ``t``).
@@ -306,11 +318,9 @@ class Run:
         return self.params.tau
 
 
-def _ramp(gamma0, eps, tau):
-    rate = eps / tau
-
+def _ramp(gamma0, eps, tau, rise):
     def gamma(t):
-        return gamma0 + rate * t
+        return ramp_gamma(t, gamma0, eps, tau, rise)
     return gamma
 
 
@@ -321,7 +331,7 @@ def _simulate_openwind(P):
     from openwind import Player, simulate
     tau = P.tau
     player = Player({"excitator_type": "Reed1dof_scaled",
-                     "gamma": _ramp(P.gamma0, P.eps, tau),
+                     "gamma": _ramp(P.gamma0, P.eps, tau, P.rise),
                      "zeta": float(P.zeta), "kappa": float(P.kappa),
                      "pulsation": float(P.pulsation), "qfactor": float(P.qfactor),
                      "model": "inwards", **_CONTACT})
@@ -351,8 +361,8 @@ def _simulate_openwind(P):
 
 
 @cached(persist=True, memory=False, directory=cache_dir,
-        depends=(_simulate_openwind, _ramp, _physics, RunParams, round_trip_time,
-                 sound_speed))
+        depends=(_simulate_openwind, _ramp, ramp_gamma, smooth_step, _physics, RunParams,
+                 round_trip_time, sound_speed))
 def openwind_raw(params, openwind_version=OPENWIND_VERSION, contact=_CONTACT):
     """openwind's raw output for ``params``, stored on disk.
 
@@ -410,18 +420,21 @@ def run(params=None, use_cache=True, **kwargs):
         raw, source = openwind_raw.__wrapped__(P), "computed"
     ts, p, u, reed = raw["ts"], raw["p"], raw["u"], raw["reed"]
     tau = P.tau
-    gamma_full = P.gamma0 + P.eps * ts / tau
+    gamma_full = P.gamma(ts)
     t_on, g_on = onset(ts, p, gamma_full, tau)
     x_full, _ = waves_from_pressure_flow(p, u)
+    # |w| is measured from the invariant curve at the linear ramp's γ, which the
+    # rise joins at its end: the curve is not defined at γ = 0
+    ramp = P.gamma0 + P.eps * ts / tau
     env_g, env_w = round_trip_envelope(
-        ts, deviation(x_full, gamma_full, P.zeta, P.eps), tau, gamma_full)
+        ts, deviation(x_full, ramp, P.zeta, P.eps), tau, ramp)
     # resample on a uniform grid (plots, audio, explorer)
     n = int(math.floor(ts[-1] / tau * SAMPLES_PER_ROUND_TRIP))
     t = np.arange(n) * (tau / SAMPLES_PER_ROUND_TRIP)
     t = t[t >= ts[0]]
     pr, ur, yr = (np.interp(t, ts, v) for v in (p, u, reed))
     x, y = waves_from_pressure_flow(pr, ur)
-    return Run(params=P, t=t, gamma=P.gamma0 + P.eps * t / tau, p=pr, u=ur, x=x, y=y,
+    return Run(params=P, t=t, gamma=P.gamma(t), p=pr, u=ur, x=x, y=y,
                reed=yr, env_gamma=env_g, env_w=env_w, onset_t=t_on, onset_gamma=g_on,
                dt=float(raw["dt"]), n_dof=int(raw["n_dof"]), seconds=float(raw["seconds"]),
                from_cache=source != "computed")

@@ -18,9 +18,10 @@ from clarinet_core.theory.envelope import W_MACRO
 from clarinet_core.theory.invariant import invariant_curve
 from clarinet_core.model.raman import G
 
-__all__ = ["P_ONSET", "T_SKIP_ROUND_TRIPS", "SAMPLES_PER_ROUND_TRIP",
+__all__ = ["P_ONSET", "T_SKIP_ROUND_TRIPS", "SAMPLES_PER_ROUND_TRIP", "RISE_ROUND_TRIPS",
            "waves_from_pressure_flow", "onset", "round_trip_envelope",
-           "invariant_reference", "deviation", "map_signal", "dominant_frequency"]
+           "invariant_reference", "deviation", "smooth_step", "ramp_gamma", "map_signal",
+           "high_frequency_ripple", "dominant_frequency"]
 
 
 #: Onset criterion — the first time the mouthpiece pressure satisfies
@@ -50,6 +51,58 @@ def waves_from_pressure_flow(p, u):
 
 #: samples per round trip of the stored (resampled) signals
 SAMPLES_PER_ROUND_TRIP = 128
+
+
+#: Time (in round trips) over which the mouth pressure rises from 0 to γ_0 at the
+#: start of the runs of the mesh-convergence study (:func:`ramp_gamma`;
+#: :func:`clarinet_core.experiments.cases.openwind_convergence`).  A step to γ_0 at t = 0 holds every
+#: frequency, also those above what a mesh of the bore propagates correctly; those
+#: stay in the bore as a ripple of about 1e-5 and, at ε = 0.005, seed the
+#: period-doubled oscillation far above the map's own minimum of |w| (about 1e-11),
+#: so that the onset depends on the mesh.  A tenth of a round trip is long against
+#: the 20 kHz reed (0.05 ms) and short against the round trip: the phase that starts
+#: last in the first round trip, which sets the onset, starts as after a step.
+RISE_ROUND_TRIPS = 0.1
+
+
+def smooth_step(u):
+    """A step from 0 (u <= 0) to 1 (u >= 1) with every derivative continuous:
+    ``f(u) / (f(u) + f(1 - u))``, ``f(u) = exp(-1/u)`` for u > 0, 0 otherwise.
+    Its spectrum falls faster than any power of the frequency."""
+    u = np.clip(np.asarray(u, float), 0.0, 1.0)
+    with np.errstate(divide="ignore"):
+        a = np.where(u > 0, np.exp(-1.0 / np.where(u > 0, u, 1.0)), 0.0)
+        b = np.where(u < 1, np.exp(-1.0 / np.where(u < 1, 1.0 - u, 1.0)), 0.0)
+    return a / (a + b)
+
+
+def ramp_gamma(t, gamma0, eps, tau, rise=0.0):
+    """Mouth pressure of a run: ``γ(t) = γ_0 S(t / (rise·τ)) + ε t/τ`` for t >= 0.
+
+    ``S`` is :func:`smooth_step`; ``rise = 0`` is the step ``γ(t) = γ_0 + ε t/τ``
+    (the bore at rest before t = 0).  After ``rise`` round trips both are the
+    linear ramp of rate ε per round trip.
+
+    Parameters
+    ----------
+    t : array_like
+        Time (s), >= 0.
+    gamma0, eps : float
+        Start of the ramp and its rate per round trip.
+    tau : float
+        Round-trip time (s).
+    rise : float
+        Duration of the rise from 0 to γ_0, in round trips (>= 0).
+
+    Returns
+    -------
+    ndarray (a float for a scalar ``t``)
+    """
+    check_range("rise", rise, 0.0)
+    t = np.asarray(t, float)
+    lin = eps * t / tau
+    g = gamma0 + lin if rise == 0 else gamma0 * smooth_step(t / (rise * tau)) + lin
+    return float(g) if g.ndim == 0 else g
 
 
 def onset(t, p, gamma, tau, level=P_ONSET, skip=T_SKIP_ROUND_TRIPS):
@@ -139,7 +192,7 @@ def deviation(x, gamma, zeta, eps):
 
 
 def map_signal(zeta, eps, gamma0, duration, tau, n_phase=SAMPLES_PER_ROUND_TRIP, *,
-               lam=1.0, budget=None):
+               lam=1.0, rise=0.0, budget=None):
     """The signal the time-domain model converges to in the article's limit.
 
     Lossless cylinder, perfectly open end, quasi-static reed: every phase
@@ -163,6 +216,10 @@ def map_signal(zeta, eps, gamma0, duration, tau, n_phase=SAMPLES_PER_ROUND_TRIP,
 
     lam : float
         Round-trip reflection λ in (0, 1] (1: lossless, the article's map).
+    rise : float, keyword-only
+        The mouth pressure rises from 0 to γ_0 in ``rise`` round trips
+        (:func:`ramp_gamma`; 0, the default, is a step at t = 0): every phase
+        then follows the map with ``γ(t)`` of that start.
     budget : float, keyword-only
         Factor of the work and memory budgets
         (:func:`clarinet_core.numerics.arith.check_work`; default: the
@@ -188,14 +245,62 @@ def map_signal(zeta, eps, gamma0, duration, tau, n_phase=SAMPLES_PER_ROUND_TRIP,
     xs = np.empty((n_rt, n_phase))
     prev = np.zeros(n_phase)
     for n in range(n_rt):
-        prev = G(prev, gamma0 + eps * (n + s), zeta, lam=lam)
+        prev = G(prev, ramp_gamma((n + s) * tau, gamma0, eps, tau, rise), zeta, lam=lam)
         xs[n] = prev
     x = xs.ravel()
     t = (np.arange(x.size) / n_phase) * tau
     p = x - lam * np.concatenate([np.zeros(n_phase), x[:-n_phase]])
     keep = t <= duration
-    gamma = gamma0 + eps * t / tau
+    gamma = ramp_gamma(t, gamma0, eps, tau, rise)
     return t[keep], gamma[keep], x[keep], p[keep]
+
+
+def high_frequency_ripple(t, v, tau, gamma, at, width=1.0 / 40):
+    """The part of ``v`` that varies faster than ``width`` round trips, over the
+    round trip whose middle is at ``γ = at``.
+
+    ``v`` minus its moving average over ``width`` round trips (the slowly varying
+    state and the period-doubled wave, which change over a round trip, are left
+    out; a ripple of a few samples per period is what remains), on the samples of
+    the round trip ``[kτ, (k+1)τ)`` with γ at its middle closest to ``at``, away
+    from its two ends by ``width``.
+
+    Parameters
+    ----------
+    t, v, gamma : array_like
+        Uniform time grid (s), signal and γ(t) on it.
+    tau : float
+        Round-trip time (s).
+    at : float
+        γ of the round trip looked at.
+    width : float
+        Window of the moving average, in round trips (0 < width < 0.5).
+
+    Returns
+    -------
+    dict with ``amplitude`` (max of the ripple's magnitude), ``frequency`` (Hz, the largest
+    peak of its spectrum) and ``gamma`` (γ at the middle of that round trip).
+    """
+    check_range("width", width, 0.0, 0.5, lo_open=True, hi_open=True)
+    t = np.asarray(t, float)
+    v = np.asarray(v, float)
+    g = np.asarray(gamma, float)
+    k_all = np.floor(t / tau + 1e-9).astype(int)
+    mid = np.interp((np.arange(k_all.max() + 1) + 0.5) * tau, t, g)
+    k = int(np.argmin(np.abs(mid - at)))
+    sel = k_all == k
+    tt, vv = t[sel], v[sel]
+    dt = tt[1] - tt[0]
+    # an odd window is centred on its sample: a linear drift leaves no residual
+    m = max(3, 2 * int(round(width * tau / dt / 2)) + 1)
+    r = vv - np.convolve(vv, np.ones(m) / m, mode="same")
+    r = r[m:-m]
+    if r.size < 8:
+        raise ValueError(f"width = {width!r} leaves fewer than 8 samples in the round trip")
+    spec = np.abs(np.fft.rfft((r - r.mean()) * np.hanning(r.size), 8 * r.size))
+    f = np.fft.rfftfreq(8 * r.size, dt)
+    return {"amplitude": float(np.max(np.abs(r))),
+            "frequency": float(f[int(np.argmax(spec[1:])) + 1]), "gamma": float(mid[k])}
 
 
 def dominant_frequency(run, t_start, n_round_trips=4.0):

@@ -36,6 +36,13 @@ def _sequence_text(cv):
                      for l, o, v in zip(cv["l_ele"], cv["order"], cv["onset"]))
 
 
+def _start_text(rise):
+    if rise == 0:
+        return "The mouth pressure steps to γ_0 at t = 0, in openwind and in the map"
+    return (f"The mouth pressure rises from 0 to γ_0 in {rise:g} round trip, in openwind "
+            "and in the map")
+
+
 def _convergence_claim(cid, eps):
     d = X.openwind_convergence()
     cv = X.openwind_converged(d, eps, TOL_GAMMA)
@@ -59,7 +66,7 @@ def _convergence_claim(cid, eps):
         verdict=verdict, tolerance=TOL_GAMMA,
         note=(f"onset on the meshes (element length, order), coarse to fine: "
               f"{_sequence_text(cv)}; {status}. Map γ = {ref['onset_signal']:.4f} "
-              f"(article's γ_dt = {ref['gamma_dt']:.4f})"),
+              f"(article's γ_dt = {ref['gamma_dt']:.4f}). {_start_text(ref['rise'])}"),
         details={"convergence": cv, "map": ref["onset_signal"], "diff": diff})
 
 
@@ -175,6 +182,23 @@ def worst_error(errors, tol=TOL_GAMMA):
     return worst, (REPRODUCED if abs(worst) <= tol else DIFFERS)
 
 
+def _step_unconverged(eps_values):
+    """The ε of ``eps_values`` where the lossless onset after a step at t = 0 (the
+    start of the bore runs) is not converged by the rule of
+    :func:`clarinet_core.experiments.cases.openwind_converged`, with the last
+    refinement: ``[(eps, last_step), ...]`` (the meshes of
+    :func:`clarinet_core.experiments.cases.openwind_start`)."""
+    st = X.openwind_start()
+    rows = [{**r, "onset": r["onset_step"]} for r in st["rows"]]
+    out = []
+    for x in eps_values:
+        if x in st["eps"]:
+            cv = X.openwind_converged({"rows": rows}, x, TOL_GAMMA, sequence=st["meshes"])
+            if not cv["converged"]:
+                out.append((x, cv["last_step"]))
+    return out
+
+
 @whole_claim("T08", _SECTION)
 def claim_T08():
     """The lossy map and theory at the effective λ against openwind with losses."""
@@ -198,13 +222,14 @@ def claim_T08():
             f"{sh['map'][j]:+.4f}, lossy theory γ_dt(λ) - γ_dt(1) {sh['theory'][j]:+.4f}. "
             "The single λ of the first resonance is frequency-independent; openwind's "
             "losses grow with frequency and shift the resonances (dispersion)")
-    cv = X.openwind_convergence()
-    unconverged = [x for x in eps if x in cv["eps"]
-                   and not X.openwind_converged(cv, x, TOL_GAMMA)["converged"]]
+    unconverged = _step_unconverged(eps)
     if unconverged:
-        note += (". Caution: without losses the mesh refinement is not converged at ε = "
-                 + ", ".join(f"{x:g}" for x in unconverged) + " (convergence rows T01, T02), "
-                 "so openwind's onsets there carry a discretisation error of unknown size")
+        note += (". Caution: these runs start with a step of the mouth pressure at t = 0, and "
+                 "after a step the lossless mesh refinement is not converged at ε = "
+                 + ", ".join(f"{x:g} (last refinement {v:+.4f})" for x, v in unconverged)
+                 + ", so openwind's onsets there carry a discretisation error of unknown size "
+                 "(the chapter's study of the start; rows T01 and T02 converge after a smooth "
+                 "rise)")
     return Claim(
         id="T08", section=_SECTION + ", clarinet-like bore",
         statement=("With the effective λ of the first impedance peak, the lossy map gives "

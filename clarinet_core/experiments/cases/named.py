@@ -70,9 +70,17 @@ CASES = _freeze({
     "openwind_convergence": _freeze(dict(
         eps_values=(0.01, 0.005),
         meshes=("coarse", "default", "medium", "fine", "finer", "converged"),
-        zeta=0.5, gamma0=0.1, gamma_end=0.75)),
+        zeta=0.5, gamma0=0.1, gamma_end=0.75, rise=0.1)),
+    # the convergence study and the stiff reed start with a smooth rise of the mouth
+    # pressure (RISE_ROUND_TRIPS of time_signals); the start study repeats the finer
+    # meshes with a step at t = 0: at ε = 0.005 the step leaves the onset
+    # mesh-dependent, at ε = 0.01 it does not.  The other openwind studies keep the
+    # step at t = 0.
+    "openwind_start": _freeze(dict(eps_values=(0.01, 0.005),
+                                   meshes=("fine", "finer", "converged"),
+                                   zeta=0.5, gamma0=0.1, gamma_end=0.75, rise=0.1, at=0.4)),
     "openwind_stiff_reed": _freeze(dict(eps=0.01, freq=60e3, zeta=0.5, gamma0=0.1,
-                                        mesh="converged", gamma_end=0.75)),
+                                        mesh="converged", gamma_end=0.75, rise=0.1)),
     "openwind_reed": _freeze(dict(freqs=(20e3, 8e3, 4e3, 2e3), qs=(0.5, 2.0, 6.0), eps=0.01,
                                   zeta=0.5, gamma0=0.1, mesh="fine", gamma_end=0.75)),
     "openwind_bore": _freeze(dict(eps_values=(0.02, 0.01, 0.005),

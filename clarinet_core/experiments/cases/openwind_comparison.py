@@ -28,6 +28,7 @@ from clarinet_core.theory.recipe import predict_envelope
 from clarinet_core.theory.threshold import dynamic_threshold
 
 __all__ = ["openwind_mesh", "openwind_map_reference", "openwind_convergence",
+           "openwind_start",
            "openwind_stiff_reed", "openwind_reed", "openwind_bore_params", "openwind_bore",
            "openwind_lossy_map_reference", "openwind_bore_lossy", "openwind_run"]
 
@@ -53,8 +54,13 @@ def openwind_mesh(name):
 
 
 @cached
-def openwind_map_reference(zeta, eps, gamma0, gamma_end, length=0.5, temperature=25.0):
+def openwind_map_reference(zeta, eps, gamma0, gamma_end, length=0.5, temperature=25.0,
+                           rise=0.0):
     """The map's side of every comparison with openwind, measured like openwind.
+
+    The map signal starts like the openwind runs it is compared with: the mouth
+    pressure rises from 0 to γ_0 in ``rise`` round trips
+    (:func:`clarinet_core.experiments.time_signals.ramp_gamma`; 0, a step at t = 0).
 
     Returns
     -------
@@ -71,8 +77,10 @@ def openwind_map_reference(zeta, eps, gamma0, gamma_end, length=0.5, temperature
     """
     tau = _td.round_trip_time(length, temperature)
     duration = (gamma_end - gamma0) / eps * tau
-    t, g, x, p = _ts.map_signal(zeta, eps, gamma0, duration, tau)
-    env = _ts.round_trip_envelope(t, _ts.deviation(x, g, zeta, eps), tau, g)
+    t, g, x, p = _ts.map_signal(zeta, eps, gamma0, duration, tau, rise=rise)
+    # |w| from the invariant curve at the linear ramp's γ, as for openwind's runs
+    ramp = gamma0 + eps * t / tau
+    env = _ts.round_trip_envelope(t, _ts.deviation(x, ramp, zeta, eps), tau, ramp)
     onset_signal = _ts.onset(t, p, g, tau)[1]
     n = int(round((gamma_end - gamma0) / eps))
     gm, xm = simulate(zeta, eps, gamma0, 0.0, n)
@@ -92,15 +100,20 @@ def openwind_map_reference(zeta, eps, gamma0, gamma_end, length=0.5, temperature
         onset_pred = math.nan
     return {"signal": (t, g, x, p), "env": env, "onset_signal": onset_signal,
             "onset_map": onset_map, "gamma_dt": dynamic_threshold(zeta, eps, gamma0),
-            "pred": (pg, pw), "onset_pred": onset_pred, "tau": tau}
+            "pred": (pg, pw), "onset_pred": onset_pred, "tau": tau, "rise": rise}
 
 
 @cached
 def openwind_convergence(eps_values=(0.01, 0.005),
                          meshes=("coarse", "default", "medium", "fine", "finer", "converged"),
-                         zeta=0.5, gamma0=0.1, gamma_end=0.75):
+                         zeta=0.5, gamma0=0.1, gamma_end=0.75, rise=_ts.RISE_ROUND_TRIPS):
     """Lossless, perfectly open bore, quasi-static reed; mesh refined step by step
     (ledger rows T01–T03).
+
+    The mouth pressure rises from 0 to γ_0 in ``rise`` round trips, in openwind and
+    in the map signal (:data:`~clarinet_core.experiments.time_signals.RISE_ROUND_TRIPS`:
+    after a step the onset at ε = 0.005 does not converge with the mesh,
+    :func:`openwind_start`).
 
     Returns
     -------
@@ -111,9 +124,9 @@ def openwind_convergence(eps_values=(0.01, 0.005),
     """
     runs, maps, rows = {}, {}, []
     for eps in eps_values:
-        maps[eps] = ref = openwind_map_reference(zeta, eps, gamma0, gamma_end)
+        maps[eps] = ref = openwind_map_reference(zeta, eps, gamma0, gamma_end, rise=rise)
         for m in meshes:
-            r = _td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end,
+            r = _td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end, rise=rise,
                         **openwind_mesh(m))
             runs[(eps, m)] = r
             rows.append({"eps": eps, "mesh": m, "l_ele": r.params.l_ele,
@@ -122,22 +135,82 @@ def openwind_convergence(eps_values=(0.01, 0.005),
                          "diff": r.onset_gamma - ref["onset_signal"],
                          "seconds": r.seconds})
     return {"runs": runs, "maps": maps, "rows": rows, "eps": eps_values,
-            "meshes": meshes}
+            "meshes": meshes, "rise": rise}
+
+
+@cached
+def openwind_start(eps_values=(0.01, 0.005), meshes=("fine", "finer", "converged"),
+                   zeta=0.5, gamma0=0.1, gamma_end=0.75, rise=_ts.RISE_ROUND_TRIPS, at=0.4):
+    """The convergence study's runs again with a step at t = 0 instead of the rise
+    of ``rise`` round trips: what the start does to the onset, and the ripple it
+    leaves in the bore.
+
+    For each ε and mesh: the onset with the step (``rise = 0``) and with the
+    rise (the runs of :func:`openwind_convergence`), and the high-frequency ripple
+    of ``w = x - φ_ε`` at ``γ = at``
+    (:func:`clarinet_core.experiments.time_signals.high_frequency_ripple`) in both;
+    for the map, the onset of the map signal and the smallest envelope of
+    :math:`|w|` after both starts.
+
+    Returns
+    -------
+    dict with ``rows`` (one dict per ε and mesh: ``eps``, ``mesh``, ``l_ele``,
+    ``order``, ``n_dof``, ``onset_step``, ``onset_rise``, ``ripple_step``,
+    ``ripple_rise``, ``freq_step`` (Hz), ``freq_rise``, ``seconds_step``),
+    ``maps[eps]``: ``onset_step``, ``onset_rise``, ``min_env_step``,
+    ``min_env_rise``, and ``runs[(eps, mesh)]`` (the runs with the step).
+    """
+    conv = openwind_convergence(eps_values=eps_values, meshes=meshes, zeta=zeta,
+                                gamma0=gamma0, gamma_end=gamma_end, rise=rise)
+    rows, runs, maps = [], {}, {}
+    for eps in eps_values:
+        step_ref = openwind_map_reference(zeta, eps, gamma0, gamma_end, rise=0.0)
+        rise_ref = conv["maps"][eps]
+        maps[eps] = {"onset_step": step_ref["onset_signal"],
+                     "onset_rise": rise_ref["onset_signal"],
+                     "min_env_step": float(np.min(step_ref["env"][1])),
+                     "min_env_rise": float(np.min(rise_ref["env"][1]))}
+        for m in meshes:
+            r = _td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end, rise=0.0,
+                        **openwind_mesh(m))
+            runs[(eps, m)] = r
+            smooth = conv["runs"][(eps, m)]
+            rip = [_run_ripple(x, at) for x in (r, smooth)]
+            rows.append({"eps": eps, "mesh": m, "l_ele": r.params.l_ele,
+                         "order": r.params.order, "n_dof": r.n_dof,
+                         "onset_step": r.onset_gamma, "onset_rise": smooth.onset_gamma,
+                         "ripple_step": rip[0]["amplitude"], "ripple_rise": rip[1]["amplitude"],
+                         "freq_step": rip[0]["frequency"], "freq_rise": rip[1]["frequency"],
+                         "seconds_step": r.seconds})
+    return {"rows": rows, "maps": maps, "runs": runs, "eps": eps_values, "meshes": meshes,
+            "rise": rise, "at": at}
+
+
+def _run_ripple(r, at):
+    """High-frequency ripple of ``w = x - φ_ε`` of a run at γ = ``at``, on
+    openwind's own time steps (the raw run, not the resampled signal)."""
+    raw, _ = _td.openwind_raw.call(r.params)
+    P = r.params
+    ramp = P.gamma0 + P.eps * raw["ts"] / P.tau
+    x, _ = _ts.waves_from_pressure_flow(raw["p"], raw["u"])
+    w = _ts.deviation(x, ramp, P.zeta, P.eps)
+    return _ts.high_frequency_ripple(raw["ts"], w, P.tau, ramp, at)
 
 
 @cached
 def openwind_stiff_reed(eps=0.01, freq=60e3, zeta=0.5, gamma0=0.1, mesh="converged",
-                        gamma_end=0.75):
+                        gamma_end=0.75, rise=_ts.RISE_ROUND_TRIPS):
     """The converged lossless case with a stiffer reed (``freq`` Hz instead of
-    20 kHz): how much of the residual difference to the map is the reed's.
+    20 kHz): how much of the residual difference to the map is the reed's (the
+    start of :func:`openwind_convergence`).
 
     Returns
     -------
     dict with ``run``, ``diff`` (onset minus the map signal's onset) and ``freq``.
     """
-    r = _td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end,
+    r = _td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end, rise=rise,
                 pulsation=2 * math.pi * freq, **openwind_mesh(mesh))
-    ref = openwind_map_reference(zeta, eps, gamma0, gamma_end)
+    ref = openwind_map_reference(zeta, eps, gamma0, gamma_end, rise=rise)
     return {"run": r, "diff": r.onset_gamma - ref["onset_signal"], "freq": freq}
 
 
@@ -220,10 +293,10 @@ def _envelope_onset(pg, pw, g_st):
 
 @cached
 def openwind_lossy_map_reference(zeta, eps, gamma0, gamma_end, lam, length=0.5,
-                                 temperature=25.0):
+                                 temperature=25.0, rise=0.0):
     """:func:`openwind_map_reference` for the lossy map ``y_n = -λ x_{n-1}``.
 
-    The same signals and the same onset criterion (:func:`clarinet_core.experiments.time_signals.onset`,
+    The same signals, the same start (``rise``) and the same onset criterion (:func:`clarinet_core.experiments.time_signals.onset`,
     ``|p| > P_ONSET`` after the start-up), with the round trip's reflection λ:
     the map signal of :func:`clarinet_core.experiments.time_signals.map_signal` with
     ``lam=λ`` (``p(t) = x(t) - λ x(t-τ)``), the lossy map from ``x_0 = 0``
@@ -243,7 +316,7 @@ def openwind_lossy_map_reference(zeta, eps, gamma0, gamma_end, lam, length=0.5,
     """
     tau = _td.round_trip_time(length, temperature)
     duration = (gamma_end - gamma0) / eps * tau
-    t, g, x, p = _ts.map_signal(zeta, eps, gamma0, duration, tau, lam=lam)
+    t, g, x, p = _ts.map_signal(zeta, eps, gamma0, duration, tau, lam=lam, rise=rise)
     onset_signal = _ts.onset(t, p, g, tau)[1]
     n = int(round((gamma_end - gamma0) / eps))
     gm, xm = simulate(zeta, eps, gamma0, 0.0, n, lam=lam)
