@@ -196,6 +196,22 @@ def test_a_smooth_rise_leaves_less_ripple_than_a_step():
     assert _run_ripple(rise, 0.3)["amplitude"] < 0.3 * _run_ripple(step, 0.3)["amplitude"]
 
 
+def test_start_study_compares_a_step_with_the_convergence_runs():
+    # openwind_start: its "rise" onsets are the convergence study's runs, its "step"
+    # onsets runs with rise = 0 of the same mesh (coarse mesh, ε = 0.02: measured
+    # 0.3967 after the rise, 0.3937 after the step, both finite)
+    from clarinet_core.experiments import cases as X
+    kw = dict(eps_values=(0.02,), meshes=("coarse",), gamma_end=0.4)
+    st = X.openwind_start(at=0.3, **kw)
+    conv = X.openwind_convergence(**kw)
+    step = td.run(eps=0.02, gamma_end=0.4, rise=0.0, l_ele=0.1, order=4)
+    [row] = st["rows"]
+    assert math.isfinite(row["onset_rise"]) and math.isfinite(row["onset_step"])
+    assert row["onset_rise"] == conv["rows"][0]["onset"]
+    assert row["onset_step"] == step.onset_gamma
+    assert conv["runs"][(0.02, "coarse")].params.rise == ts.RISE_ROUND_TRIPS
+
+
 # --------------------------------------------------------------------------
 # cache and validation
 # --------------------------------------------------------------------------
