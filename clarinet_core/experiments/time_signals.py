@@ -58,7 +58,7 @@ SAMPLES_PER_ROUND_TRIP = 128
 #: :func:`clarinet_core.experiments.cases.openwind_convergence`).  A step to γ_0 at t = 0 holds every
 #: frequency, also those above what a mesh of the bore propagates correctly; those
 #: stay in the bore as a ripple of about 1e-5 and, at ε = 0.005, seed the
-#: period-doubled oscillation far above the map's own minimum of |w| (about 1e-11),
+#: period-doubled oscillation far above the map's own minimum of :math:`|w|` (about 1e-11),
 #: so that the onset depends on the mesh.  A tenth of a round trip is long against
 #: the 20 kHz reed (0.05 ms) and short against the round trip: the phase that starts
 #: last in the first round trip, which sets the onset, starts as after a step.
