@@ -67,9 +67,18 @@ def plot_gamma_st(data, ax=None, lam=None, zeta=None):
     return fig, ax
 
 
+def _gamma_st_marked_data(zetas=(0.2, 0.35, 0.5, 0.8), lam=None, zeta=None, eps=None,
+                          sigma=None):
+    return dict(curves=gamma_st_data(tuple(zetas)), lam=lam, zeta=zeta)
+
+
+def _plot_gamma_st_marked(data, ax=None):
+    return plot_gamma_st(data["curves"], ax=ax, lam=data["lam"], zeta=data["zeta"])
+
+
 def fig_gamma_st(zetas=(0.2, 0.35, 0.5, 0.8), lam=None, zeta=None, eps=None, sigma=None):
     """Figure: γ_st vs λ; ``lam``/``zeta`` mark one point (explorer)."""
-    return plot_gamma_st(gamma_st_data(tuple(zetas)), lam=lam, zeta=zeta)[0]
+    return _plot_gamma_st_marked(_gamma_st_marked_data(zetas, lam, zeta, eps, sigma))[0]
 
 
 # --------------------------------------------------------------------------
@@ -99,10 +108,18 @@ def plot_I_tilde(data, ax=None, gamma0=None):
     return fig, ax
 
 
+def _I_tilde_explorer_data(zeta=0.5, lam=0.95, eps=0.05, sigma=None, gamma0=None):
+    lams = (1.0,) if lam == 1 else (1.0, float(lam))
+    return dict(curves=I_tilde_data(zeta, lams, eps), gamma0=gamma0)
+
+
+def _plot_I_tilde_explorer(data, ax=None):
+    return plot_I_tilde(data["curves"], ax=ax, gamma0=data["gamma0"])
+
+
 def fig_I_tilde(zeta=0.5, lam=0.95, eps=0.05, sigma=None, gamma0=None):
     """Figure for the explorer: λ = 1 and the chosen λ."""
-    lams = (1.0,) if lam == 1 else (1.0, float(lam))
-    return plot_I_tilde(I_tilde_data(zeta, lams, eps), gamma0=gamma0)[0]
+    return _plot_I_tilde_explorer(_I_tilde_explorer_data(zeta, lam, eps, sigma, gamma0))[0]
 
 
 # --------------------------------------------------------------------------
@@ -141,10 +158,18 @@ def plot_dyn_bif(data, ax=None):
     return fig, axes
 
 
+def _no_noise(sigma):
+    """σ as the simulations take it: 0 for None or at most 1e-200 (the slider's end)."""
+    return 0.0 if sigma is None or sigma <= 1e-200 else float(sigma)
+
+
+def _dyn_bif_explorer_data(zeta=0.5, lam=0.95, eps=1e-3, sigma=0.0, gamma0=0.0, x0=0.0):
+    return dyn_bif_data(zeta, lam, eps, gamma0, x0, sigma=_no_noise(sigma))
+
+
 def fig_dyn_bif(zeta=0.5, lam=0.95, eps=1e-3, sigma=0.0, gamma0=0.0, x0=0.0):
     """Figure: the lossy dynamic bifurcation diagram at a = 1e-12, 1e-45, 1e-200."""
-    s = 0.0 if sigma is None or sigma <= 1e-200 else float(sigma)
-    return plot_dyn_bif(dyn_bif_data(zeta, lam, eps, gamma0, x0, sigma=s))[0]
+    return plot_dyn_bif(_dyn_bif_explorer_data(zeta, lam, eps, sigma, gamma0, x0))[0]
 
 
 # --------------------------------------------------------------------------
@@ -186,18 +211,28 @@ def plot_interrupted(data, ax=None):
     return fig, axes
 
 
+def _sim06_lossy_data(zeta=0.5, lam=0.95, eps=0.01, sigma=0.0, gamma0=1e-4, x0=0.5,
+                     gamma_M=0.6, digits=60):
+    return interrupted_data(zeta, lam, eps, gamma0, x0, gamma_M, digits, _no_noise(sigma))
+
+
+def _sim09_lossy_data(zeta=0.5, lam=0.95, eps=0.005, sigma=0.0, gamma0=1e-4, x0=0.5,
+                     gamma_M=0.9, digits=60):
+    return interrupted_data(zeta, lam, eps, gamma0, x0, gamma_M, digits, _no_noise(sigma))
+
+
 def fig_sim06_lossy(zeta=0.5, lam=0.95, eps=0.01, sigma=0.0, gamma0=1e-4, x0=0.5,
                     gamma_M=0.6, digits=60):
     """Lossy counterpart of Fig. sim06 (interruption below the dynamic threshold)."""
-    s = 0.0 if sigma is None or sigma <= 1e-200 else float(sigma)
-    return plot_interrupted(interrupted_data(zeta, lam, eps, gamma0, x0, gamma_M, digits, s))[0]
+    return plot_interrupted(_sim06_lossy_data(zeta, lam, eps, sigma, gamma0, x0, gamma_M,
+                                              digits))[0]
 
 
 def fig_sim09_lossy(zeta=0.5, lam=0.95, eps=0.005, sigma=0.0, gamma0=1e-4, x0=0.5,
                     gamma_M=0.9, digits=60):
     """Lossy counterpart of Fig. sim09 (interruption near the dynamic threshold)."""
-    s = 0.0 if sigma is None or sigma <= 1e-200 else float(sigma)
-    return plot_interrupted(interrupted_data(zeta, lam, eps, gamma0, x0, gamma_M, digits, s))[0]
+    return plot_interrupted(_sim09_lossy_data(zeta, lam, eps, sigma, gamma0, x0, gamma_M,
+                                              digits))[0]
 
 
 # --------------------------------------------------------------------------
@@ -221,20 +256,28 @@ def plot_gamma_dt(data, ax=None):
     ax.set_xlabel("λ")
     ax.set_ylabel("γ")
     ax.set_ylim(0.3, 1.02)
-    ax.invert_xaxis()
+    ax.xaxis.set_inverted(True)          # idempotent: the explorer redraws into kept axes
     ax.legend(fontsize=8, ncol=2)
     ax.set_title(f"ζ = {data['zeta']:g}, ε = {data['eps']:g}, $\\gamma_0$ = {data['gamma0']:g}, $x_0$ = 0"
                  + (f", σ = {data['sigma']:.1e}" if data["sigma"] else ""), fontsize=9)
     return fig, ax
 
 
+def _gamma_dt_marked_data(zeta=0.5, eps=1e-3, gamma0=0.0, sigma=0.0, lam=None, n_lam=9):
+    return dict(curves=gamma_dt_data(zeta, eps, gamma0, sigma=_no_noise(sigma), n_lam=n_lam),
+                lam=lam)
+
+
+def _plot_gamma_dt_marked(data, ax=None):
+    fig, ax = plot_gamma_dt(data["curves"], ax=ax)
+    if data["lam"] is not None:
+        ax.axvline(data["lam"], color="0.3", lw=0.8, ls=":")
+    return fig, ax
+
+
 def fig_gamma_dt(zeta=0.5, eps=1e-3, gamma0=0.0, sigma=0.0, lam=None, n_lam=9):
     """Figure: γ_dt against λ (the explorer marks ``lam``)."""
-    s = 0.0 if sigma is None or sigma <= 1e-200 else float(sigma)
-    fig, ax = plot_gamma_dt(gamma_dt_data(zeta, eps, gamma0, sigma=s, n_lam=n_lam))
-    if lam is not None:
-        ax.axvline(lam, color="0.3", lw=0.8, ls=":")
-    return fig
+    return _plot_gamma_dt_marked(_gamma_dt_marked_data(zeta, eps, gamma0, sigma, lam, n_lam))[0]
 
 
 # --------------------------------------------------------------------------
@@ -282,9 +325,14 @@ def plot_static_diagram(data, ax=None):
     return fig, ax
 
 
+def _static_diagram_explorer_data(zeta=0.5, lam=0.9, gamma_max=2.5, eps=None, sigma=None):
+    return static_diagram_data(zeta, lam, gamma_max)
+
+
 def fig_static_diagram(zeta=0.5, lam=0.9, gamma_max=2.5, eps=None, sigma=None):
     """Figure: the static bifurcation diagram with losses."""
-    return plot_static_diagram(static_diagram_data(zeta, lam, gamma_max))[0]
+    return plot_static_diagram(_static_diagram_explorer_data(zeta, lam, gamma_max, eps,
+                                                             sigma))[0]
 
 
 def lam_slider(value=0.95, lo=0.8, hi=1.0):
@@ -295,8 +343,23 @@ def lam_slider(value=0.95, lo=0.8, hi=1.0):
                                style={"description_width": "initial"})
 
 
+# The explorers' two parts (clarinet_core.book.live.LiveFigure): the data kept
+# per parameter set and computed ahead for the neighbouring slider values, the
+# drawing redone into the kept figure; each fig_* above is plot(data(**kw))[0],
+# so that the live picture is the static one.
+for _fig, _data, _plot in ((fig_gamma_st, _gamma_st_marked_data, _plot_gamma_st_marked),
+                           (fig_I_tilde, _I_tilde_explorer_data, _plot_I_tilde_explorer),
+                           (fig_dyn_bif, _dyn_bif_explorer_data, plot_dyn_bif),
+                           (fig_sim06_lossy, _sim06_lossy_data, plot_interrupted),
+                           (fig_sim09_lossy, _sim09_lossy_data, plot_interrupted),
+                           (fig_gamma_dt, _gamma_dt_marked_data, _plot_gamma_dt_marked),
+                           (fig_static_diagram, _static_diagram_explorer_data,
+                            plot_static_diagram)):
+    _fig.data, _fig.plot = _data, _plot
+del _fig, _data, _plot
+
 #: explorer updates of the chapter, timed by ``make benchmark`` (their sliders'
-#: start values; the fig_* of this module are plain functions, drawn anew)
+#: start values)
 BENCHMARK_CASES = [
     ("Losses: γ_st against λ (explorer default)", fig_gamma_st,
      {"lam": 0.95, "zeta": 0.5, "eps": 1e-3, "sigma": 1e-12}, "analytic"),

@@ -278,10 +278,8 @@ def plot_attack(run, ref=None, ax=None, window=6.0):
     return fig, ax
 
 
-def fig_explorer(eps=0.01, zeta=ZETA, mesh="fine", losses=False,
-                 radiation=False, reed=False):
-    """Explorer figure: openwind's envelope and pressure for one configuration,
-    with the map's (same ε, ζ).  Returns a Figure."""
+def _explorer_data(eps=0.01, zeta=ZETA, mesh="fine", losses=False, radiation=False,
+                   reed=False):
     if mesh not in td.MESHES:
         raise ValueError(f"mesh = {mesh!r} must be one of {tuple(td.MESHES)}")
     kw = {}
@@ -294,8 +292,16 @@ def fig_explorer(eps=0.01, zeta=ZETA, mesh="fine", losses=False,
     zeta = round(float(zeta), 2)
     r = X.openwind_run(td.RunParams(zeta=zeta, eps=eps, gamma0=GAMMA0,
                                     gamma_end=BORE_GAMMA_END, **_mesh(mesh), **kw))
-    ref = map_reference(zeta, eps, GAMMA0, BORE_GAMMA_END)
-    fig, (a1, a2) = new_figure(2, 1, height=6.0)
+    return dict(run=r, ref=map_reference(zeta, eps, GAMMA0, BORE_GAMMA_END))
+
+
+def _plot_explorer(data, ax=None):
+    r, ref = data["run"], data["ref"]
+    if ax is None:
+        fig, (a1, a2) = new_figure(2, 1, height=6.0)
+    else:
+        a1, a2 = ax
+        fig = a1.figure
     a1.semilogy(r.env_gamma, r.env_w, color="tab:blue", label="openwind")
     g, w = ref["env"]
     a1.semilogy(g, w, "k", lw=2, label="map")
@@ -310,7 +316,19 @@ def fig_explorer(eps=0.01, zeta=ZETA, mesh="fine", losses=False,
                  f"{ref['onset_signal']:.3f}", fontsize=9)
     a1.legend(fontsize=8, loc="lower left")
     plot_attack(r, ref, ax=a2)
-    return fig
+    return fig, (a1, a2)
+
+
+def fig_explorer(eps=0.01, zeta=ZETA, mesh="fine", losses=False,
+                 radiation=False, reed=False):
+    """Explorer figure: openwind's envelope and pressure for one configuration,
+    with the map's (same ε, ζ).  Returns a Figure."""
+    return _plot_explorer(_explorer_data(eps, zeta, mesh, losses, radiation, reed))[0]
+
+
+# the explorer's two parts (clarinet_core.book.live.LiveFigure): the runs kept
+# per parameter set, the drawing redone into the kept figure
+fig_explorer.data, fig_explorer.plot = _explorer_data, _plot_explorer
 
 
 #: the chapter's explorer at its start (``make benchmark``; the openwind runs
