@@ -2,7 +2,7 @@
 
 The book shows :data:`PX_PER_INCH` CSS pixels per figure inch.  Static
 figures, explorer frames and live explorer pictures are encoded here: a
-matplotlib figure to PNG (:func:`figure_png`, :func:`fast_png`), a palette PNG
+matplotlib figure to PNG (:func:`figure_png`, :func:`fast_png`, :func:`rgba_png`), a palette PNG
 (:func:`compact_png`), a resampled WAV (:func:`compact_wav`) and the sound of
 an explorer frame as Ogg Vorbis (:func:`compact_ogg`), a format every current
 browser plays, about ten times smaller than the WAV.
@@ -16,7 +16,7 @@ import numpy as np
 
 __all__ = ["PX_PER_INCH", "FRAME_SCALE", "DPI", "COLORS", "AUDIO_RATE", "LIVE_DPI",
            "AUDIO_QUALITY", "css_width", "compact_png", "compact_wav", "compact_ogg",
-           "fast_png", "figure_png",
+           "fast_png", "rgba_png", "figure_png",
            "render_png"]
 
 #: CSS pixels per figure inch in the book — the inline backend and the
@@ -106,22 +106,52 @@ def compact_ogg(wav, rate=AUDIO_RATE, quality=AUDIO_QUALITY):
 LIVE_DPI = 100
 
 
-def fast_png(fig, dpi=None, compress_level=1):
-    """PNG bytes of ``fig`` (kept open): one Agg draw, then zlib level ``compress_level``
-    (level 1 encodes several times faster than matplotlib's default 6, for a PNG
-    a little larger: the picture goes to the browser on the same machine)."""
+def rgba_png(rgba, compress_level=1):
+    """PNG bytes of an RGBA image (``(height, width, 4)`` uint8 array, or a buffer
+    of that shape such as an Agg canvas's ``buffer_rgba()``), 8-bit RGBA, every
+    row of filter type 0 (none), one zlib stream at level ``compress_level``.
+
+    Pillow chooses a filter for each row, which costs about twice the
+    compression itself at level 1 for a figure (large flat areas, where
+    filtering gains nothing): written here, the PNG of a 680 × 350 figure takes
+    about 3 ms instead of 8, and is no larger.
+    """
+    import struct
+    import zlib
+
+    a = np.asarray(rgba)
+    if a.ndim != 3 or a.shape[2] != 4 or a.dtype != np.uint8:
+        raise ValueError(f"rgba must be a (height, width, 4) uint8 array, got {a.shape} {a.dtype}")
+    h, w = a.shape[:2]
+    rows = np.zeros((h, 1 + 4 * w), dtype=np.uint8)         # a 0 (filter type) per row
+    rows[:, 1:] = a.reshape(h, 4 * w)
+
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data
+                + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+
+    ihdr = struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0)       # 8 bits, RGBA, no interlace
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr)
+            + chunk(b"IDAT", zlib.compress(rows.tobytes(), compress_level)) + chunk(b"IEND", b""))
+
+
+def fast_png(fig, dpi=None, compress_level=1, drawn=False):
+    """PNG bytes of ``fig`` (kept open): one Agg draw, then :func:`rgba_png` at zlib
+    level ``compress_level`` (level 1 encodes several times faster than
+    matplotlib's default 6, for a PNG a little larger: the picture goes to the
+    browser on the same machine).
+
+    ``drawn=True``: the figure's Agg canvas already holds the picture (drawn by
+    :func:`clarinet_core.book.live.draw_with_background`); only encode it.
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from PIL import Image
 
     if dpi is not None and fig.dpi != dpi:
         fig.set_dpi(dpi)
     canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
-    canvas.draw()
-    im = Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(),
-                          "raw", "RGBA", 0, 1)
-    out = io.BytesIO()
-    im.save(out, format="PNG", compress_level=compress_level)
-    return out.getvalue()
+    if not drawn:
+        canvas.draw()
+    return rgba_png(canvas.buffer_rgba(), compress_level)
 
 
 def figure_png(fig, dpi=80):

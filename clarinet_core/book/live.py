@@ -58,7 +58,7 @@ from clarinet_core.book.images import DPI, LIVE_DPI, css_width, fast_png
 
 __all__ = ["ENV_VAR", "FILES_URL_DIR", "REGISTRY", "static_mode", "caption_widget",
            "mode_line", "promise_line", "files_url", "static_explorer", "LiveFigure",
-           "neighbours", "SYMBOLS"]
+           "neighbours", "SYMBOLS", "background_plan", "draw_with_background"]
 
 #: environment variable that selects the static mode (set by ``make html``)
 ENV_VAR = "CLARINET_STATIC_EXPLORERS"
@@ -398,7 +398,9 @@ def neighbours(sliders, values, moved=None):
 def _clear_axes(ax):
     """Empty ``ax`` for a redraw, keeping its Axis objects (``cla`` rebuilds every
     tick; this is about a third faster): the plotted artists, legend, titles and
-    labels are removed, the data limits, autoscaling and linear scales reset."""
+    labels are removed, the data limits, autoscaling, linear scales and the
+    axes' direction reset (an ``invert_xaxis`` would otherwise undo itself at
+    every other update)."""
     from matplotlib.transforms import Bbox
 
     for art in (list(ax.lines) + list(ax.collections) + list(ax.patches) + list(ax.texts)
@@ -413,8 +415,251 @@ def _clear_axes(ax):
     ax.set_autoscale_on(True)
     ax.set_xscale("linear")
     ax.set_yscale("linear")
+    ax.xaxis.set_inverted(False)
+    ax.yaxis.set_inverted(False)
     ax.xaxis.set_label_text("")
     ax.yaxis.set_label_text("")
+
+
+# --------------------------------------------------------------------------
+# the kept background of a live picture: what a slider step leaves unchanged
+# (axes frames, ticks, tick labels, axis labels, grids) rendered once
+# --------------------------------------------------------------------------
+#: the transforms a line of the background may be drawn in, by name: a line
+#: in any other transform is redrawn each frame (a transform made anew has no
+#: lasting identity to compare)
+def _known_transforms(ax):
+    return {"data": ax.transData, "axes": ax.transAxes,
+            "xaxis": ax.get_xaxis_transform(which="grid"),
+            "yaxis": ax.get_yaxis_transform(which="grid")}
+
+
+def _simple_vars(obj):
+    """The plain attributes of ``obj`` (the parameters of a scale's transform:
+    base, linthresh, ...), without matplotlib's cache-invalidation state."""
+    return tuple(sorted((k, v) for k, v in vars(obj).items()
+                        if type(v) in (bool, int, float, str) and not k.startswith("_invalid")))
+
+
+def _text_signature(t):
+    return (t.get_text(), t.get_visible(), repr(t.get_color()), hash(t.get_fontproperties()),
+            t.get_rotation(), t.get_horizontalalignment(), t.get_verticalalignment(),
+            t.get_alpha())
+
+
+def _axis_signature(axis):
+    """Everything an Axis draws depends on, as a comparable value: scale, view
+    interval, tick locations and their labels (from its locators and
+    formatters, as its draw computes them), axis label, tick parameters."""
+    if not axis.get_visible():
+        return ("hidden",)
+    major, minor = axis.get_majorticklocs(), axis.get_minorticklocs()
+    fmt = axis.get_major_formatter()
+    labels = tuple(fmt.format_ticks(major))
+    offset = fmt.get_offset()
+    minor_labels = tuple(axis.get_minor_formatter().format_ticks(minor))
+    return (type(axis).__name__, axis.get_scale(), _simple_vars(axis.get_transform()),
+            tuple(axis.get_view_interval()), np.asarray(major, float).tobytes(), labels,
+            offset, np.asarray(minor, float).tobytes(), minor_labels,
+            _text_signature(axis.label), axis.get_label_position(), axis.labelpad,
+            _text_signature(axis.offsetText)[1:], axis.zorder,
+            repr(sorted(axis._major_tick_kw.items())), repr(sorted(axis._minor_tick_kw.items())))
+
+
+def _line_signature(line, transforms):
+    """A plain line's drawing as a comparable value, or None when it is not one
+    the background may hold (another class, a transform of its own, effects)."""
+    from matplotlib.lines import Line2D
+
+    if type(line) is not Line2D or line.get_path_effects() or line.get_clip_path() is not None:
+        return None
+    names = [k for k, t in transforms.items() if line.get_transform() is t]
+    if not names:
+        return None
+    return (names[0], np.asarray(line.get_xydata(), float).tobytes(), repr(line.get_color()),
+            line.get_linewidth(), line.get_linestyle(), line.get_drawstyle(),
+            repr(line.get_marker()), line.get_markersize(), repr(line.get_markeredgecolor()),
+            repr(line.get_markerfacecolor()), line.get_markeredgewidth(), line.get_alpha(),
+            line.get_zorder(), line.get_visible(), line.get_clip_on(), line.get_antialiased(),
+            repr(line._dash_pattern), line.get_solid_capstyle(), line.get_dash_capstyle(),
+            line.get_solid_joinstyle(), line.get_dash_joinstyle(), line.get_snap(),
+            line.get_sketch_params(), repr(line.get_markevery()), line.get_fillstyle())
+
+
+def _draw_order(ax):
+    """The artists of ``ax`` in the order its draw paints them (matplotlib's
+    ``Axes.draw``: children by zorder, the patch first when the frame is on)."""
+    from operator import attrgetter
+
+    artists = ax.get_children()
+    artists.remove(ax.patch)
+    if not (ax.axison and ax._frameon):
+        for spine in ax.spines.values():
+            artists.remove(spine)
+    if not ax.axison:
+        for axis in ax._axis_map.values():
+            artists.remove(axis)
+    return sorted((a for a in artists if not a.get_animated()), key=attrgetter("zorder"))
+
+
+def background_plan(fig):
+    """What of ``fig`` a kept background can hold, and the key it is valid for.
+
+    For each Axes, the background holds the start of its drawing order up to its
+    last Axis (x and y axes: ticks, tick labels, grid, axis label), with the
+    Axes patch and any plain line drawn before them (zorder below the axes';
+    e.g. a grey line at zero): the artists before the first one that is not
+    such an artist.  Redrawing only the rest onto that background paints the
+    same pixels as a full draw when the Axes do not overlap (each Axes' later
+    artists do not cover another's background).  The key is what those
+    artists' pixels depend on: figure size and resolution, each Axes' place
+    and frame, each Axis' :func:`_axis_signature`, each line's data and style.
+
+    Returns
+    -------
+    (key, held) or None
+        ``held``: the artists painted into the background (the patches included);
+        None when the figure has a layout engine, Axes that overlap, child or
+        inset Axes, a fixed aspect, rasterised layers, or figure-level artists
+        below the Axes, so that it is drawn in full every time.
+    """
+    from matplotlib.axis import Axis
+    from matplotlib.figure import SubFigure
+
+    if fig.get_layout_engine() is not None or not fig.get_visible():
+        return None
+    axes = fig.axes
+    for i, ax in enumerate(axes):
+        if (ax.child_axes or ax.get_axes_locator() is not None or ax.get_aspect() != "auto"
+                or ax._rasterization_zorder is not None or not ax.get_visible()):
+            return None
+        if any(ax.bbox.overlaps(other.bbox) for other in axes[i + 1:]):
+            return None
+    lowest = min((ax.zorder for ax in axes), default=0)
+    if any(a.zorder <= lowest or isinstance(a, SubFigure) for a in fig.get_children()
+           if a is not fig.patch and a not in axes):
+        return None
+    key = [tuple(fig.bbox.bounds), fig.dpi, repr(fig.patch.get_facecolor()),
+           fig.patch.get_visible()]
+    held = [fig.patch]
+    for ax in axes:
+        frame = ax.axison and ax._frameon
+        key.append(("axes", tuple(ax.bbox.bounds), frame, ax.patch.get_visible(),
+                    repr(ax.patch.get_facecolor()), repr(ax.patch.get_edgecolor()),
+                    ax.patch.get_linewidth()))
+        run, sigs, last_axis = [ax.patch] if frame else [], [], 0
+        transforms = _known_transforms(ax)
+        for a in _draw_order(ax):
+            sig = _axis_signature(a) if isinstance(a, Axis) else _line_signature(a, transforms)
+            if sig is None:
+                break
+            run.append(a)
+            sigs.append(sig)
+            if isinstance(a, Axis):
+                last_axis = len(sigs)
+        n_patch = len(run) - len(sigs)
+        held.extend(run[:n_patch + last_axis])
+        key.append(tuple(sigs[:last_axis]))
+    return tuple(key), held
+
+
+class _Flags:
+    """Set ``animated`` (skipped by matplotlib's draw, as for blitting) or
+    ``visible`` on artists for the duration of a ``with`` block."""
+
+    def __init__(self, animated=(), hidden=()):
+        self.animated, self.hidden = list(animated), list(hidden)
+
+    def __enter__(self):
+        self._saved = ([(a, a.get_animated()) for a in self.animated],
+                       [(a, a.get_visible()) for a in self.hidden])
+        for a in self.animated:
+            a._animated = True
+        for a in self.hidden:
+            a._visible = False
+        return self
+
+    def __exit__(self, *exc):
+        anim, vis = self._saved
+        for a, v in anim:
+            a._animated = v
+        for a, v in vis:
+            a._visible = v
+        return False
+
+
+def _all_artists(fig):
+    out = [a for a in fig.get_children() if a is not fig.patch and a not in fig.axes]
+    for ax in fig.axes:
+        out.extend(a for a in ax.get_children() if a is not ax.patch)
+    return out
+
+
+class _KeptTightbbox:
+    """An Axis whose ``get_tightbbox`` answers from the background's drawing: the
+    title placement of ``Axes.draw`` asks the y axis for it (to place its offset
+    text, unchanged when the axis is in the background), which would lay out
+    every tick again."""
+
+    def __init__(self, axes_list, renderer):
+        self.items = []
+        for axis in axes_list:
+            self.items.append((axis, axis.get_tightbbox(renderer)))
+
+    def __enter__(self):
+        for axis, bbox in self.items:
+            axis.get_tightbbox = lambda renderer=None, *, for_layout_only=False, _b=bbox: _b
+        return self
+
+    def __exit__(self, *exc):
+        for axis, _ in self.items:
+            axis.__dict__.pop("get_tightbbox", None)
+        return False
+
+
+def draw_with_background(fig, kept=None):
+    """Draw ``fig`` on its Agg canvas reusing a kept background when it is valid.
+
+    ``kept`` is what the previous call returned (or None).  When the
+    :func:`background_plan` key is the kept one, the background is copied into
+    the canvas and only the other artists are drawn over it, in matplotlib's
+    order; otherwise the background is drawn first (and kept), then the rest.
+    The canvas then holds the same pixels as ``fig.canvas.draw()``.
+
+    Returns
+    -------
+    (kept, reused)
+        The background to pass next time (None when the figure cannot keep
+        one), and whether the kept one was used.
+    """
+    from matplotlib.axis import Axis
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    plan = background_plan(fig)
+    if plan is None:
+        canvas.draw()
+        return None, False
+    key, held = plan
+    held_ids = {id(a) for a in held}
+    rest = [a for a in _all_artists(fig) if id(a) not in held_ids]
+    patches = [a for a in held if a is fig.patch or any(a is ax.patch for ax in fig.axes)]
+    axes_held = [a for a in held if a not in patches]
+    reused = kept is not None and kept[0] == key
+    renderer = canvas.get_renderer()
+    if not reused:
+        # the background alone: the held artists in their order
+        renderer.clear()
+        with _Flags(animated=rest):
+            fig.draw(renderer)
+        held_axes = [a for a in axes_held if isinstance(a, Axis)]
+        kept = (key, canvas.copy_from_bbox(fig.bbox), _KeptTightbbox(held_axes, renderer))
+    else:
+        canvas.restore_region(kept[1])
+    with _Flags(animated=axes_held, hidden=patches), kept[2]:
+        fig.draw(renderer)
+    return kept, reused
+
 
 
 class LiveFigure:
@@ -426,9 +671,20 @@ class LiveFigure:
     not recomputed) and draws it with ``fig_func.plot(data, ax=axes)`` into
     the axes of the figure kept from the previous update (emptied first by
     ``_clear_axes``; the result is pixel for pixel a new figure's),
-    instead of building a new figure; the PNG is :func:`fast_png`.  When the
-    figure cannot be reused (another number of axes), a new one is drawn.  A
-    plain figure function (no ``.data``/``.plot``) is drawn anew each time.
+    instead of building a new figure.  The figure is rasterised by
+    :func:`draw_with_background`: what the update left unchanged (frames,
+    ticks, tick labels, axis labels, as :func:`background_plan` compares
+    them) is copied from the previous picture and only the rest drawn again,
+    the same pixels as a full draw; the PNG is :func:`fast_png` of the drawn
+    canvas.  When the figure cannot be reused (another number of axes), a new
+    one is drawn.  A plain figure function (no ``.data``/``.plot``) is drawn
+    anew each time.
+
+    ``timings`` (seconds of the last :meth:`png`): ``data``, ``plot`` (the
+    figure function's drawing calls), ``png`` = ``render`` (Agg) + ``encode``
+    (PNG), wall-clock, each also as CPU seconds of the calling thread
+    (``data_cpu``, ..., not counting a prefetch running beside it), and
+    ``reused`` (whether the kept background was valid).
     """
 
     def __init__(self, fig_func, dpi=LIVE_DPI, cache_size=32):
@@ -436,6 +692,7 @@ class LiveFigure:
 
         self.fig_func, self.dpi, self.cache_size = fig_func, dpi, int(cache_size)
         self.fig = self.axes = None
+        self._background = None
         self._data = OrderedDict()
         self.timings = {}
         # one computation at a time (the reader's or the prefetch's): the
@@ -519,29 +776,44 @@ class LiveFigure:
             self.close()
         import matplotlib.pyplot as plt
         self.fig, self.axes = plot(d)
+        self._background = None
         # out of pyplot: the inline backend would show it again and close it at
         # the end of the cell; the Figure still draws on its Agg canvas
         plt.close(self.fig)
 
     def png(self, **kw):
         """PNG bytes of the figure for the keyword arguments ``kw``."""
-        t0 = time.perf_counter()
+        clock = (time.perf_counter, time.thread_time)      # wall; CPU of this thread
+        t0 = [c() for c in clock]
         if not (hasattr(self.fig_func, "data") and hasattr(self.fig_func, "plot")):
             import matplotlib.pyplot as plt
             fig = self.fig_func(**kw)
-            t1 = t2 = time.perf_counter()
+            t1 = [c() for c in clock]
             try:
                 return fast_png(fig, self.dpi)
             finally:
                 plt.close(fig)
-                self.timings = dict(data=t1 - t0, plot=0.0, png=time.perf_counter() - t2)
+                t4 = [c() for c in clock]
+                self._timings(t0, t1, t1, t4, t4, reused=False)
         d = self.data(**kw)
-        t1 = time.perf_counter()
+        t1 = [c() for c in clock]
         self._draw(d)
-        t2 = time.perf_counter()
-        png = fast_png(self.fig, self.dpi)
-        self.timings = dict(data=t1 - t0, plot=t2 - t1, png=time.perf_counter() - t2)
+        t2 = [c() for c in clock]
+        if self.fig.dpi != self.dpi:
+            self.fig.set_dpi(self.dpi)
+        self._background, reused = draw_with_background(self.fig, self._background)
+        t3 = [c() for c in clock]
+        png = fast_png(self.fig, drawn=True)
+        self._timings(t0, t1, t2, t3, [c() for c in clock], reused)
         return png
+
+    def _timings(self, t0, t1, t2, t3, t4, reused):
+        parts = dict(data=(t0, t1), plot=(t1, t2), png=(t2, t4), render=(t2, t3),
+                     encode=(t3, t4))
+        self.timings = {k: b[0] - a[0] for k, (a, b) in parts.items()}
+        self.timings.update({k + "_cpu": b[1] - a[1] for k, (a, b) in parts.items()})
+        self.timings["reused"] = reused
 
     def close(self):
         self.fig = self.axes = None
+        self._background = None
