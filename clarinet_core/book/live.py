@@ -398,9 +398,13 @@ def neighbours(sliders, values, moved=None):
 def _clear_axes(ax):
     """Empty ``ax`` for a redraw, keeping its Axis objects (``cla`` rebuilds every
     tick; this is about a third faster): the plotted artists, legend, titles and
-    labels are removed, the data limits, autoscaling, linear scales and the
-    axes' direction reset (an ``invert_xaxis`` would otherwise undo itself at
-    every other update)."""
+    labels are removed, the data limits, autoscaling, linear scales, the
+    axes' direction (an ``invert_xaxis`` would otherwise undo itself at every
+    other update), the colour cycle (a curve of default colour would take
+    the next colour at each update) and the grid reset.  Other tick
+    parameters (``tick_params``) are kept: a figure that sets them must set
+    them at every drawing."""
+    import matplotlib
     from matplotlib.transforms import Bbox
 
     for art in (list(ax.lines) + list(ax.collections) + list(ax.patches) + list(ax.texts)
@@ -417,6 +421,9 @@ def _clear_axes(ax):
     ax.set_yscale("linear")
     ax.xaxis.set_inverted(False)
     ax.yaxis.set_inverted(False)
+    ax.set_prop_cycle(None)
+    if not matplotlib.rcParams["axes.grid"]:
+        ax.grid(False)
     ax.xaxis.set_label_text("")
     ax.yaxis.set_label_text("")
 
