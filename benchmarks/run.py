@@ -5,6 +5,7 @@ Usage::
 
     .venv/bin/python benchmarks/run.py            # everything
     .venv/bin/python benchmarks/run.py --quick    # skip the slow baselines
+    .venv/bin/python benchmarks/run.py --only sliders --case losses   # some explorers
 
 Rows
 ----
@@ -22,11 +23,15 @@ Rows
 * explorer updates as in JupyterLab: every figure module's ``BENCHMARK_CASES``
   (``clarinet_core.book.figures.MODULES``) drawn by ``clarinet_core.book.live.LiveFigure``
   (the explorer's update: data cached per parameter set, redrawn into the
-  kept figure, PNG at ``LIVE_DPI``): a new explorer's initial picture, its
-  first update and the warm update (split into data, drawing and PNG), against
-  the former update (new figure + savefig, ``timed_update``).  Targets
-  (issue 10): warm <= 100 ms (analytic), <= 200 ms (simulation); first <= 2 x
-  warm.
+  kept figure over its kept background, PNG at ``LIVE_DPI``): a new explorer's
+  initial picture, its first update and the warm update (split into data,
+  drawing and PNG), against the former update (new figure + savefig,
+  ``timed_update``); the step after the neighbour's prefetch; the step to a
+  value never seen before; the image pipeline against the previous one
+  (``previous_png``).  Targets (issues 10 and 24): warm, step and new value
+  <= 100 ms (analytic), <= 200 ms (simulation); first <= 2 x warm; image
+  <= 20 ms.  A closing table puts these columns side by side, each as
+  wall-clock ms (CPU ms); targets are judged on CPU time.
 """
 from __future__ import annotations
 
@@ -461,30 +466,113 @@ def bench_series_lam():
     print(f"    (load average {os.getloadavg()[0]:.1f} at the end)")
 
 
-def bench_sliders():
+#: targets of an explorer's update and of its image pipeline (issues 10 and 24)
+SLIDER_TARGETS = {"analytic": 0.100, "simulation": 0.200}
+IMAGE_TARGET = 0.020
+
+
+def previous_png(fig, compress_level=1):
+    """The image pipeline before the kept background: a full Agg draw of the
+    figure and Pillow's PNG encoder (verbatim ``images.fast_png`` of then), the
+    baseline of the image column, run on the same figure in the same run."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    canvas.draw()
+    im = Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(),
+                          "raw", "RGBA", 0, 1)
+    out = io.BytesIO()
+    im.save(out, format="PNG", compress_level=compress_level)
+    return out.getvalue()
+
+
+def _clocks():
+    return time.perf_counter(), time.process_time()
+
+
+def _since(t):
+    w, c = _clocks()
+    return w - t[0], c - t[1]
+
+
+def _ms(wc):
+    """``wall ms (CPU ms)``."""
+    return f"{wc[0] * 1e3:.0f} ({wc[1] * 1e3:.0f})"
+
+
+def _ok(wc, target):
+    """A figure meets its target when its CPU time does (wall-clock time on a
+    shared machine measures the other processes too; both are printed)."""
+    return "OK" if wc[1] <= target else "SLOW"
+
+
+def _new_value_step(lf, kwargs):
+    """(wall, CPU) seconds of a slider step to a value never seen before: the
+    parameters one step away, their data neither in the LiveFigure nor on disk
+    (a fresh, empty cache directory for the call, so that an earlier run's
+    results are not read); None when there is no numeric slider or the step
+    leaves the domain.  CPU is the process's (no prefetch runs meanwhile;
+    worker processes, if any, are not counted)."""
+    import tempfile
+
+    from clarinet_core.experiments.paths import CACHE_ENV
+
+    step = _one_step(kwargs, 2)             # two steps: not the neighbour computed below
+    if step is None or lf.cached(**step):
+        return None
+    old = os.environ.get(CACHE_ENV)
+    with tempfile.TemporaryDirectory(prefix="bench-new-value-") as tmp:
+        os.environ[CACHE_ENV] = tmp
+        try:
+            t = _clocks()
+            lf.png(**step)
+            return _since(t)
+        except (ValueError, TypeError):
+            return None
+        finally:
+            if old is None:
+                os.environ.pop(CACHE_ENV, None)
+            else:
+                os.environ[CACHE_ENV] = old
+
+
+def bench_sliders(only=None):
     """Explorer updates as JupyterLab runs them (``clarinet_core.book.live.LiveFigure``:
     data apart from drawing and cached per parameter set, redrawn into the kept
-    figure, PNG at ``LIVE_DPI``), against the former update (a new figure and
-    ``savefig`` at 80 dpi, ``timed_update``).
+    figure, rasterised over the kept background, PNG at ``LIVE_DPI``), against
+    the former update (a new figure and ``savefig`` at 80 dpi, ``timed_update``).
 
     * initial picture: a new explorer's picture, drawn right after the chapter's
       static figure (as in the chapter: the static cell ran first, drawn inline
       at 100 dpi, and the experiments layer keeps its data), for information;
     * first: the first update after it (the first slider move, same data);
-    * warm: a later update (best of 3);
-    * step: one slider step away (new data computed), for information.
+    * warm: a later update (best of 5);
+    * step: one slider step away after its data was computed in the background
+      (the explorer prefetches the neighbours on the slider);
+    * new value: a step to a value never seen before (data computed while the
+      reader waits, no cache in memory or on disk); target as warm;
+    * image: the image pipeline of the warm update (Agg rendering over the kept
+      background + PNG encoding), target <= 20 ms, against the previous pipeline
+      (full Agg draw + Pillow's encoder) run on the same figure in turn.
+
+    Every time is printed as ``wall ms (CPU ms)``; targets are judged on CPU
+    time (the wall-clock time of a shared machine counts the other processes).
     """
-    print("explorer updates in JupyterLab (LiveFigure: kept figure, cached data, "
-          f"PNG at {LIVE_DPI} dpi); targets: warm <= 100 ms (analytic), "
-          "<= 200 ms (simulation), first <= 2 x warm")
+    print("explorer updates in JupyterLab (LiveFigure: kept figure, kept background, cached "
+          f"data, PNG at {LIVE_DPI} dpi); targets: warm, step and new value <= 100 ms "
+          "(analytic), <= 200 ms (simulation), first <= 2 x warm, image <= 20 ms")
     print(f"    (load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores at the start; "
-          "times are wall-clock, slower on a busy machine)")
+          "times are wall-clock (CPU), targets judged on CPU)")
     import clarinet_core.book.figures as figs
+    table = []
     for modname in figs.MODULES + figs.BEYOND_MODULES:
         mod = importlib.import_module(f"clarinet_core.book.figures.{modname}")
         for case in getattr(mod, "BENCHMARK_CASES", []):
             name, func, kwargs, kind = case
-            target = 0.100 if kind == "analytic" else 0.200
+            if only and not any(o.lower() in name.lower() for o in only):
+                continue
+            target = SLIDER_TARGETS[kind]
             old = min(timed_update(func, **kwargs) for _ in range(2))
             fig = func(**kwargs)                   # the chapter's static figure, inline
             fig.savefig(io.BytesIO(), format="png", dpi=100, bbox_inches="tight")
@@ -492,21 +580,23 @@ def bench_sliders():
             lf = LiveFigure(func)
             initial = _timed_png(lf, kwargs)      # the explorer appears
             first = _timed_png(lf, kwargs)        # the first slider move
-            warm = min((_timed_png(lf, kwargs) for _ in range(5)), key=lambda t: t[0])
+            warms, befores = [], []
+            for _ in range(5):                    # in turn: both see the same load
+                warms.append(_timed_png(lf, kwargs))
+                if lf.fig is not None:
+                    t = _clocks()
+                    previous_png(lf.fig)
+                    befores.append(_since(t))
+            warm = min(warms, key=lambda t: t[1])
             parts = warm[2]
-            ok = warm[0] <= target and first[0] <= 2 * warm[0]
+            image = (parts["png"], parts.get("png_cpu", math.nan))
+            before = min(befores, key=lambda t: t[1]) if befores else (math.nan, math.nan)
+            ok = warm[1] <= target and first[1] <= 2 * warm[1]
             row(f"{name} [{kind}]", warm[0], "new figure + savefig (before)", old,
                 f"first {first[0] * 1e3:.0f} ms; target warm <= {target * 1e3:.0f} ms, "
                 f"first <= 2x warm: {'OK' if ok else 'SLOW'}")
-            step = _one_step(kwargs)
-            extra = ""
-            if step is not None:
-                t0 = time.perf_counter()
-                try:
-                    lf.png(**step)
-                    extra = f", one slider step away (data recomputed) {(time.perf_counter() - t0) * 1e3:.0f} ms"
-                except (ValueError, TypeError):
-                    pass
+            new = _new_value_step(lf, kwargs)
+            step = None
             back = _one_step(kwargs, -1)
             if back is not None:
                 # as the explorer does: the neighbour's data computed in the
@@ -518,19 +608,42 @@ def bench_sliders():
                     if thread is not None:
                         thread.join()
                     pre = time.perf_counter() - t0
-                    t0 = time.perf_counter()
+                    t = _clocks()
                     lf.png(**back)
-                    took = time.perf_counter() - t0
-                    ok = "OK" if took <= target else "SLOW"
-                    print(f"  {name + ' [' + kind + '] step':<50s}{took * 1e3:9.1f} ms   "
+                    step = _since(t)
+                    print(f"  {name + ' [' + kind + '] step':<50s}{step[0] * 1e3:9.1f} ms   "
                           f"after the neighbour's data in the background ({pre * 1e3:.0f} ms); "
-                          f"target <= {target * 1e3:.0f} ms: {ok}", flush=True)
+                          f"CPU {step[1] * 1e3:.0f} ms, target <= {target * 1e3:.0f} ms: "
+                          f"{_ok(step, target)}", flush=True)
                 except (ValueError, TypeError):
-                    pass
+                    step = None
             print(f"    warm: data {parts['data'] * 1e3:.1f} ms, drawing {parts['plot'] * 1e3:.1f} ms, "
-                  f"png {parts['png'] * 1e3:.1f} ms (CPU {warm[1] * 1e3:.0f} ms); initial picture "
-                  f"{initial[0] * 1e3:.0f} ms{extra}")
+                  f"png {parts['png'] * 1e3:.1f} ms (render {parts.get('render', 0) * 1e3:.1f}, "
+                  f"encode {parts.get('encode', 0) * 1e3:.1f}; CPU {warm[1] * 1e3:.0f} ms); "
+                  f"initial picture {initial[0] * 1e3:.0f} ms"
+                  + (f"; new value {_ms(new)} ms, target <= {target * 1e3:.0f} ms: "
+                     f"{_ok(new, target)}" if new else "")
+                  + f"; image {_ms(image)} ms, target <= {IMAGE_TARGET * 1e3:.0f} ms: "
+                  f"{_ok(image, IMAGE_TARGET)} (before: {_ms(before)} ms)", flush=True)
+            table.append((name, kind, warm[:2], step, new, image, before))
+    _slider_table(table)
     print(f"    (load average {os.getloadavg()[0]:.1f} at the end)")
+
+
+def _slider_table(table):
+    """The explorer columns side by side: warm (cached), step after the prefetch,
+    step to a new value, image pipeline, each ``wall (CPU)`` ms with its target."""
+    print()
+    print(f"  {'explorer':<52s}{'warm':>11s}{'step':>11s}{'new value':>11s}  {'target':<7s}"
+          f"{'image':>9s}  {'target':<7s}{'image before':>13s}")
+    for name, kind, warm, step, new, image, before in table:
+        target = SLIDER_TARGETS[kind]
+        cells = [_ms(v) if v else "-" for v in (warm, step, new)]
+        verdict = "OK" if all(v is None or v[1] <= target for v in (warm, step, new)) else "SLOW"
+        print(f"  {name[:51] + ' ' + kind[0]:<52s}{cells[0]:>11s}{cells[1]:>11s}{cells[2]:>11s}  "
+              f"{'<=' + str(round(target * 1e3)):<5s}{verdict:<4s}{_ms(image):>9s}  "
+              f"{'<=20':<5s}{_ok(image, IMAGE_TARGET):<4s}{_ms(before):>11s}", flush=True)
+    print("  (ms, wall-clock (CPU); a = analytic, s = simulation; targets judged on CPU)")
 
 
 def _timed_png(lf, kwargs):
@@ -541,8 +654,8 @@ def _timed_png(lf, kwargs):
 
 
 def _one_step(kwargs, direction=1):
-    """The parameters with the first numeric one moved by about one slider step
-    (``direction`` 1 up, -1 down)."""
+    """The parameters with the first numeric one moved by about ``direction``
+    slider steps (1 up, -1 down, 2 two steps up)."""
     for k, v in kwargs.items():
         if isinstance(v, bool):
             continue
@@ -559,11 +672,13 @@ def main():
     ap.add_argument("--quick", action="store_true", help="shorter baselines")
     ap.add_argument("--only", choices=["precision", "ensemble", "series", "series_lam",
                                        "sliders"])
+    ap.add_argument("--case", action="append", metavar="TEXT",
+                    help="only the explorers whose name contains TEXT (repeatable)")
     args = ap.parse_args()
     print(f"{'case':<50s}{'ours':>12s}      {'baseline':<34s}{'':>10s}     ratio")
     jobs = {"precision": lambda: bench_precision(args.quick), "ensemble": bench_ensemble,
             "series": bench_series, "series_lam": bench_series_lam,
-            "sliders": bench_sliders}
+            "sliders": lambda: bench_sliders(args.case)}
     for k, f in jobs.items():
         if args.only in (None, k):
             f()

@@ -200,3 +200,38 @@ def test_fast_png_is_the_canvas_pixels():
     png = images.fast_png(fig, images.LIVE_DPI)
     assert np.array_equal(_pixels(png), np.asarray(fig.canvas.buffer_rgba()))
     plt.close(fig)
+
+
+# ------------------------------------------------------------ kept texts --
+def _texts_plot(d, ax=None):
+    fig, ax = axes_for(ax, 1, 1, width=3, height=2)
+    ax.plot([0, 1], [0, d["a"]])
+    ax.set_title(r"$\frac{\gamma_{st}}{2} = %.2f$" % d["a"])             # mathtext with a rule
+    ax.text(0.1, 0.8, "sharp text", antialiased=False, transform=ax.transAxes)
+    ax.text(0.5, 0.5, f"rotated {d['a']:g}", rotation=30)
+    ax.set_xlabel(r"$\gamma$ (mathtext label)")
+    return fig, ax
+
+
+def test_kept_glyphs_of_mathtext_rotated_and_aliased_texts_draw_the_same_pixels():
+    texts = make_figure(_toy_data, _texts_plot, "texts")
+    _assert_frames_fresh(texts, [{"a": 0.5}, {"a": 0.6}, {"a": 0.5}, {"a": 0.5}])
+
+
+def test_a_text_drawn_again_at_its_place_is_not_rasterised_again(monkeypatch):
+    from matplotlib.ft2font import FT2Font
+
+    lf = live.LiveFigure(TOY)
+    lf.png(a=0.5)
+    calls = []
+    layout = FT2Font._layout
+
+    def counted(self, *args, **kwargs):
+        calls.append(args[0] if args else kwargs.get("text"))
+        return layout(self, *args, **kwargs)
+
+    monkeypatch.setattr(FT2Font, "_layout", counted)
+    lf.png(a=0.5)
+    assert calls == []                     # legend, title, labels: all kept
+    lf.png(a=0.6)
+    assert calls and set(calls) <= {"a = 0.6", "a = 0.60"}      # only the new texts
