@@ -88,9 +88,16 @@ def test_a_move_that_keeps_the_axes_reuses_the_background_and_matches_a_fresh_dr
 def test_a_move_that_changes_the_axis_limits_redraws_the_background():
     # the ticks and tick labels change with the limits: a stale background
     # would show the old ones under the new curve
+    # (the background of top = 1 is kept beside that of top = 2: reused on return)
     moves = [{"top": 1.0}, {"top": 1.0, "a": 0.6}, {"top": 2.0, "a": 0.6}, {"top": 2.0},
              {"top": 1.0}, {"top": 0.5}]
-    assert _assert_frames_fresh(TOY, moves) == [False, True, False, True, False, False]
+    assert _assert_frames_fresh(TOY, moves) == [False, True, False, True, True, False]
+
+
+def test_the_oldest_background_is_forgotten():
+    tops = [1.0 + 0.5 * k for k in range(live.BACKGROUNDS + 1)]
+    moves = [{"top": t} for t in tops] + [{"top": tops[-1]}, {"top": tops[0]}]
+    assert _assert_frames_fresh(TOY, moves) == [False] * len(tops) + [True, False]
 
 
 @pytest.mark.parametrize("change", [
@@ -105,12 +112,14 @@ def test_a_change_of_what_the_background_holds_is_seen(change):
     base = {"a": 0.5}
     moved = {**base, **change}
     reused = _assert_frames_fresh(TOY, [base, moved, moved, base, base])
-    assert reused == [False, False, True, False, True]
+    # back at the start, its background may be found again or drawn anew (the
+    # grid's style stays in the tick parameters: another key, the same pixels)
+    assert reused[:3] == [False, False, True] and reused[4]
 
 
 def test_a_moving_line_below_the_axes_is_redrawn():
     moves = [{"mark": 0.3}, {"mark": 0.4}, {"mark": 0.4, "a": 0.7}, {"mark": 0.3}]
-    assert _assert_frames_fresh(TOY, moves) == [False, False, True, False]
+    assert _assert_frames_fresh(TOY, moves) == [False, False, True, True]
 
 
 def test_invert_xaxis_in_kept_axes_does_not_undo_itself():

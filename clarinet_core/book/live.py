@@ -58,7 +58,7 @@ from clarinet_core.book.images import DPI, LIVE_DPI, css_width, fast_png
 
 __all__ = ["ENV_VAR", "FILES_URL_DIR", "REGISTRY", "static_mode", "caption_widget",
            "mode_line", "promise_line", "files_url", "static_explorer", "LiveFigure",
-           "neighbours", "SYMBOLS", "background_plan", "draw_with_background"]
+           "neighbours", "SYMBOLS", "background_plan", "draw_with_background", "BACKGROUNDS"]
 
 #: environment variable that selects the static mode (set by ``make html``)
 ENV_VAR = "CLARINET_STATIC_EXPLORERS"
@@ -603,23 +603,30 @@ def _all_artists(fig):
 
 
 class _KeptTightbbox:
-    """An Axis whose ``get_tightbbox`` answers from the background's drawing: the
-    title placement of ``Axes.draw`` asks the y axis for it (to place its offset
-    text, unchanged when the axis is in the background), which would lay out
-    every tick again."""
+    """The Axis of the background answer ``get_tightbbox`` from the first answer
+    since the background was drawn: the title placement of ``Axes.draw`` asks
+    the y axis for it at every drawing (to place its offset text, unchanged
+    while the axis is in the background), which would lay out every tick
+    again."""
 
-    def __init__(self, axes_list, renderer):
-        self.items = []
-        for axis in axes_list:
-            self.items.append((axis, axis.get_tightbbox(renderer)))
+    def __init__(self, axes_list):
+        self.axes_list, self.answers = list(axes_list), {}
 
     def __enter__(self):
-        for axis, bbox in self.items:
-            axis.get_tightbbox = lambda renderer=None, *, for_layout_only=False, _b=bbox: _b
+        for axis in self.axes_list:
+            real = axis.get_tightbbox
+
+            def kept(renderer=None, *, for_layout_only=False, _axis=axis, _real=real):
+                key = (id(_axis), for_layout_only)
+                if key not in self.answers:
+                    self.answers[key] = _real(renderer, for_layout_only=for_layout_only)
+                return self.answers[key]
+
+            axis.get_tightbbox = kept
         return self
 
     def __exit__(self, *exc):
-        for axis, _ in self.items:
+        for axis in self.axes_list:
             axis.__dict__.pop("get_tightbbox", None)
         return False
 
@@ -712,21 +719,29 @@ def _cache_texts(renderer, size=4096):
     return True
 
 
+#: backgrounds kept per figure (a slider moved back and forth between values
+#: whose axes differ finds each of them); one is a copy of the canvas
+BACKGROUNDS = 8
+
+
 def draw_with_background(fig, kept=None):
     """Draw ``fig`` on its Agg canvas reusing a kept background when it is valid.
 
-    ``kept`` is what the previous call returned (or None).  When the
-    :func:`background_plan` key is the kept one, the background is copied into
-    the canvas and only the other artists are drawn over it, in matplotlib's
+    ``kept`` is what the previous call returned for this figure (or None): the
+    last :data:`BACKGROUNDS` backgrounds drawn, by :func:`background_plan` key.
+    When the figure's key is one of them, that background is copied into the
+    canvas and only the other artists are drawn over it, in matplotlib's
     order; otherwise the background is drawn first (and kept), then the rest.
     The canvas then holds the same pixels as ``fig.canvas.draw()``.
 
     Returns
     -------
     (kept, reused)
-        The background to pass next time (None when the figure cannot keep
-        one), and whether the kept one was used.
+        The backgrounds to pass next time (None when the figure cannot keep
+        one), and whether a kept one was used.
     """
+    import collections
+
     from matplotlib.axis import Axis
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
@@ -740,22 +755,26 @@ def draw_with_background(fig, kept=None):
     rest = [a for a in _all_artists(fig) if id(a) not in held_ids]
     patches = [a for a in held if a is fig.patch or any(a is ax.patch for ax in fig.axes)]
     axes_held = [a for a in held if a not in patches]
-    reused = kept is not None and kept[0] == key
+    kept = collections.OrderedDict() if kept is None else kept
+    reused = key in kept
     renderer = canvas.get_renderer()
     _cache_texts(renderer)
     if not reused:
-        # the background alone: the held artists in their order
+        # the background alone: the held artists in their order (the title
+        # placement runs in both passes: one tight bbox of each axis for both)
         renderer.clear()
-        with _Flags(animated=rest):
+        tight = _KeptTightbbox(a for a in axes_held if isinstance(a, Axis))
+        with _Flags(animated=rest), tight:
             fig.draw(renderer)
-        held_axes = [a for a in axes_held if isinstance(a, Axis)]
-        kept = (key, canvas.copy_from_bbox(fig.bbox), _KeptTightbbox(held_axes, renderer))
+        kept[key] = (canvas.copy_from_bbox(fig.bbox), tight)
+        while len(kept) > BACKGROUNDS:
+            kept.popitem(last=False)
     else:
-        canvas.restore_region(kept[1])
-    with _Flags(animated=axes_held, hidden=patches), kept[2]:
+        kept.move_to_end(key)
+        canvas.restore_region(kept[key][0])
+    with _Flags(animated=axes_held, hidden=patches), kept[key][1]:
         fig.draw(renderer)
     return kept, reused
-
 
 
 class LiveFigure:
