@@ -508,7 +508,8 @@ def _ok(wc, target):
 
 
 def _new_value_step(lf, kwargs):
-    """(wall, CPU) seconds of a slider step to a value never seen before: the
+    """(wall, CPU) seconds of a slider step to a value never seen before, and
+    (wall, CPU) of its image pipeline (rendering and encoding): the
     parameters one step away, their data neither in the LiveFigure nor on disk
     (a fresh, empty cache directory for the call, so that an earlier run's
     results are not read); None when there is no numeric slider or the step
@@ -527,7 +528,9 @@ def _new_value_step(lf, kwargs):
         try:
             t = _clocks()
             lf.png(**step)
-            return _since(t)
+            took = _since(t)
+            parts = lf.timings
+            return took, (parts["png"], parts.get("png_cpu", math.nan))
         except (ValueError, TypeError):
             return None
         finally:
@@ -596,6 +599,7 @@ def bench_sliders(only=None):
                 f"first {first[0] * 1e3:.0f} ms; target warm <= {target * 1e3:.0f} ms, "
                 f"first <= 2x warm: {'OK' if ok else 'SLOW'}")
             new = _new_value_step(lf, kwargs)
+            new, new_image = new if new else (None, None)
             step = None
             back = _one_step(kwargs, -1)
             if back is not None:
@@ -625,7 +629,7 @@ def bench_sliders(only=None):
                      f"{_ok(new, target)}" if new else "")
                   + f"; image {_ms(image)} ms, target <= {IMAGE_TARGET * 1e3:.0f} ms: "
                   f"{_ok(image, IMAGE_TARGET)} (before: {_ms(before)} ms)", flush=True)
-            table.append((name, kind, warm[:2], step, new, image, before))
+            table.append((name, kind, warm[:2], step, new, image, new_image, before))
     _slider_table(table)
     print(f"    (load average {os.getloadavg()[0]:.1f} at the end)")
 
@@ -634,16 +638,20 @@ def _slider_table(table):
     """The explorer columns side by side: warm (cached), step after the prefetch,
     step to a new value, image pipeline, each ``wall (CPU)`` ms with its target."""
     print()
-    print(f"  {'explorer':<52s}{'warm':>11s}{'step':>11s}{'new value':>11s}  {'target':<7s}"
-          f"{'image':>9s}  {'target':<7s}{'image before':>13s}")
-    for name, kind, warm, step, new, image, before in table:
+    print(f"  {'explorer':<52s}{'warm':>11s}{'step':>11s}{'new value':>11s}  {'target':<9s}"
+          f"{'image':>9s}  {'target':<9s}{'image new':>11s}{'image before':>14s}")
+    for name, kind, warm, step, new, image, new_image, before in table:
         target = SLIDER_TARGETS[kind]
         cells = [_ms(v) if v else "-" for v in (warm, step, new)]
         verdict = "OK" if all(v is None or v[1] <= target for v in (warm, step, new)) else "SLOW"
         print(f"  {name[:51] + ' ' + kind[0]:<52s}{cells[0]:>11s}{cells[1]:>11s}{cells[2]:>11s}  "
               f"{'<=' + str(round(target * 1e3)):<5s}{verdict:<4s}{_ms(image):>9s}  "
-              f"{'<=20':<5s}{_ok(image, IMAGE_TARGET):<4s}{_ms(before):>11s}", flush=True)
-    print("  (ms, wall-clock (CPU); a = analytic, s = simulation; targets judged on CPU)")
+              f"{'<=20':<5s}{_ok(image, IMAGE_TARGET):<4s}"
+              f"{_ms(new_image) if new_image else '-':>11s}{_ms(before):>14s}", flush=True)
+    print("  (ms, wall-clock (CPU); a = analytic, s = simulation; targets judged on CPU; image:\n"
+          "   the warm update's rendering + PNG; image new: that of the new value's step (its\n"
+          "   axes may have moved: background drawn anew); image before: full Agg draw + Pillow\n"
+          "   on the same figure)")
 
 
 def _timed_png(lf, kwargs):

@@ -460,7 +460,12 @@ def _axis_signature(axis):
     formatters, as its draw computes them), axis label, tick parameters."""
     if not axis.get_visible():
         return ("hidden",)
-    major, minor = axis.get_majorticklocs(), axis.get_minorticklocs()
+    major = axis.get_majorticklocs()
+    # the minor ticks are those of the minor locator not on a major one: none
+    # when the locator gives none (get_minorticklocs would run the major again)
+    minor = np.asarray(axis.get_minor_locator()())
+    if minor.size:
+        minor = axis.get_minorticklocs()
     fmt = axis.get_major_formatter()
     labels = tuple(fmt.format_ticks(major))
     offset = fmt.get_offset()
