@@ -479,7 +479,15 @@ def previous_png(fig, compress_level=1):
     from PIL import Image
 
     canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
-    canvas.draw()
+    # without the glyph bitmaps the live figure's renderer keeps (an instance
+    # attribute over RendererAgg.draw_text): the previous pipeline had none
+    renderer = canvas.get_renderer()
+    kept_texts = vars(renderer).pop("draw_text", None)
+    try:
+        canvas.draw()
+    finally:
+        if kept_texts is not None:
+            renderer.draw_text = kept_texts
     im = Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(),
                           "raw", "RGBA", 0, 1)
     out = io.BytesIO()
