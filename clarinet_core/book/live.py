@@ -561,7 +561,11 @@ def background_plan(fig):
                     ax.patch.get_linewidth()))
         run, sigs, last_axis = [ax.patch] if frame else [], [], 0
         transforms = _known_transforms(ax)
-        for a in _draw_order(ax):
+        order = _draw_order(ax)
+        # nothing after the last Axis is held: no signature of the curves drawn
+        # above it (their data can be large)
+        n = max((i + 1 for i, a in enumerate(order) if isinstance(a, Axis)), default=0)
+        for a in order[:n]:
             sig = _axis_signature(a) if isinstance(a, Axis) else _line_signature(a, transforms)
             if sig is None:
                 break
