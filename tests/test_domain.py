@@ -6,7 +6,7 @@ import math
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st, HealthCheck
+from hypothesis import assume, example, given, settings, strategies as st, HealthCheck
 
 import clarinet_core as cc
 
@@ -96,9 +96,14 @@ def test_G_at_60_digits_matches_reference(x, gamma, zeta):
 
 @settings(max_examples=200, deadline=None)
 @given(x=xs, gamma=gammas, zeta=zetas)
+@example(x=0.5, gamma=1e-8, zeta=0.1)   # just closed, 1e-8 past the jump: G' = -1
 def test_dG_matches_reference(x, gamma, zeta):
     got = cc.dG(x, gamma, zeta)
     ref, d = ref_map(x, gamma, zeta)
+    # G' jumps at Δ = 1, where the reed closes: from (1 + ζ)/(ζ - 1) (open) to -1.
+    # A Δ within rounding of 1 (x = 0.5, γ = 3e-31: Δ = 1 + 3e-31, which is 1.0 in
+    # float64) may be read on either side, and both are right for that float.
+    assume(abs(d - 1) > 1e-9)
     with mpmath.workdps(REF_DPS):
         if d > 1:
             r = mpmath.mpf(-1)
