@@ -234,13 +234,14 @@ nbval: setup
 
 # nbval in the book's static-explorer mode, keeping each executed chapter
 # (outputs and widget state) in $(NB_CACHE) for `make html REUSE_EXECUTED=1`
-# (tests/plugins/nbval_cache.py).  The chapters run on $(TEST_WORKERS) workers,
-# each chapter whole on one (--dist loadfile: one kernel runs all its cells).
+# (tests/plugins/nbval_cache.py).  The chapters run one after the other: each
+# computes its explorer frames in two processes already, and two chapters at
+# once on two workers took as long (483 s against about 490 s).  The plugin
+# also works on pytest-xdist workers (-n 2 --dist loadfile).
 nbval-for-book: setup
 	rm -rf $(NB_CACHE)
 	CLARINET_STATIC_EXPLORERS=1 CLARINET_NBVAL_CACHE=$(NB_CACHE) \
-	  PYTHONPATH=tests/plugins $(VPY) -m pytest -p nbval_cache -n $(TEST_WORKERS) \
-	  --dist loadfile $(NBVAL_OPTS)
+	  PYTHONPATH=tests/plugins $(VPY) -m pytest -p nbval_cache $(NBVAL_OPTS)
 
 # ------------------------------------------------------------- notebooks --
 

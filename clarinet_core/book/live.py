@@ -525,7 +525,7 @@ def background_plan(fig):
     same pixels as a full draw when the Axes do not overlap (each Axes' later
     artists do not cover another's background).  The key is what those
     artists' pixels depend on: figure size and resolution, each Axes' place
-    and frame, each Axis' :func:`_axis_signature`, each line's data and style.
+    and frame, each Axis' ``_axis_signature``, each line's data and style.
 
     Returns
     -------
