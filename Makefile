@@ -71,14 +71,16 @@ $(VPY):
 
 # The pinned requirements are installed by uv (itself pinned, installed by the
 # venv's pip): the same versions from the same index as `pip install -r`, in
-# seconds where pip takes a minute and a half.  uv compiles no bytecode at
-# install; each module is compiled on its first import.
+# seconds where pip takes a minute and a half.  --compile-bytecode, as pip
+# does: where PYTHONDONTWRITEBYTECODE is set, Python would otherwise compile
+# every module again at every import (an import of the package took 7.4 s
+# instead of 2.5 s).
 UV_VERSION := 0.13.15
 UV := $(VBIN)/uv
 
 $(STAMP_REQ): requirements.txt | $(VPY)
 	$(VPY) -m pip install -q uv==$(UV_VERSION)
-	$(UV) pip install --python $(VPY) -r requirements.txt
+	$(UV) pip install --compile-bytecode --python $(VPY) -r requirements.txt
 	touch $@
 
 # Editable install: later edits of clarinet_core/ need no reinstall.
