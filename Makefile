@@ -237,10 +237,10 @@ nbval: setup
 # nbval in the book's static-explorer mode, keeping each executed chapter
 # (outputs and widget state) in $(NB_CACHE) for `make html REUSE_EXECUTED=1`
 # (tests/plugins/nbval_cache.py).  The chapters run one after the other: each
-# computes its explorer frames in two processes already, and two chapters at
-# once on two workers were no faster (483 s, against 439 s one after the other
-# before the chapter on openwind gained six runs of about 50 s in all).  The
-# plugin also works on pytest-xdist workers (-n 2 --dist loadfile).
+# computes its explorer frames in two processes already.  Two chapters at once
+# on two workers (the plugin works there too: -n 2 --dist loadfile) took 483 s
+# in one run, against 439 s one after the other before; that run also lacked
+# compiled bytecode and had six more openwind runs, so it settles nothing.
 nbval-for-book: setup
 	rm -rf $(NB_CACHE)
 	CLARINET_STATIC_EXPLORERS=1 CLARINET_NBVAL_CACHE=$(NB_CACHE) \
