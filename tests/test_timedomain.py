@@ -210,6 +210,30 @@ def test_start_study_compares_a_step_with_the_convergence_runs():
     assert row["onset_rise"] == conv["rows"][0]["onset"]
     assert row["onset_step"] == step.onset_gamma
     assert conv["runs"][(0.02, "coarse")].params.rise == ts.RISE_ROUND_TRIPS
+    # one mesh: no refinement step, and the ranges are that mesh's values
+    summary = st["summary"][0.02]
+    assert summary["last_step"] is None
+    assert summary["ripple_step"] == (row["ripple_step"], row["ripple_step"])
+
+
+def test_start_summary_reads_the_meshes_coarse_to_fine():
+    # synthetic rows of three meshes; expected values by hand from the rows
+    from clarinet_core.experiments.cases import openwind_comparison as OC
+    rows = [{"onset_step": a, "onset_rise": b, "ripple_step": r, "freq_step": f,
+             "ripple_rise": q}
+            for a, b, r, f, q in [(0.6377, 0.6611, 2e-5, 41e3, 1e-9),
+                                  (0.6450, 0.6613, 1e-5, 82e3, 5e-9),
+                                  (0.6557, 0.6612, 8e-6, 84e3, 2e-9)]]
+    s = OC._start_summary(rows, {"onset_step": 0.6597})
+    assert s["onsets_step"] == [0.6377, 0.6450, 0.6557]
+    assert s["last_step"] == pytest.approx(0.0107)          # 0.6557 - 0.6450
+    assert s["step_minus_map"] == pytest.approx(-0.0040)    # 0.6557 - 0.6597
+    assert s["rise_spread"] == pytest.approx(2e-4)          # 0.6613 - 0.6611
+    assert s["step_minus_rise"] == pytest.approx(0.0234)    # |0.6377 - 0.6611|
+    assert s["ripple_step"] == (8e-6, 2e-5)
+    assert s["freq_step"] == (41e3, 84e3)
+    assert s["ripple_rise"] == 5e-9
+    assert s["ripple_step_squared"] == pytest.approx(6.4e-11)  # (8e-6)**2
 
 
 # --------------------------------------------------------------------------

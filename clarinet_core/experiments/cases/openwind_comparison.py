@@ -158,7 +158,15 @@ def openwind_start(eps_values=(0.01, 0.005), meshes=("fine", "finer", "converged
     ``order``, ``n_dof``, ``onset_step``, ``onset_rise``, ``ripple_step``,
     ``ripple_rise``, ``freq_step`` (Hz), ``freq_rise``, ``seconds_step``),
     ``maps[eps]``: ``onset_step``, ``onset_rise``, ``min_env_step``,
-    ``min_env_rise``, and ``runs[(eps, mesh)]`` (the runs with the step).
+    ``min_env_rise``, ``summary[eps]`` (along the meshes, coarse to fine:
+    ``onsets_step``, ``last_step`` the change of the step's onset at the last
+    refinement (None for one mesh), ``step_minus_map`` the finest mesh's step onset minus the map's,
+    ``rise_spread`` the range of the rise's onsets, ``step_minus_rise`` the
+    largest ``|onset_step - onset_rise|``, ``ripple_step`` and ``freq_step`` the
+    (smallest, largest) ripple and its frequency after the step, ``ripple_rise``
+    the largest ripple after the rise and ``ripple_step_squared`` the square of
+    the finest mesh's ripple after the step), and ``runs[(eps, mesh)]`` (the runs
+    with the step).
     """
     conv = openwind_convergence(eps_values=eps_values, meshes=meshes, zeta=zeta,
                                 gamma0=gamma0, gamma_end=gamma_end, rise=rise)
@@ -182,8 +190,30 @@ def openwind_start(eps_values=(0.01, 0.005), meshes=("fine", "finer", "converged
                          "ripple_step": rip[0]["amplitude"], "ripple_rise": rip[1]["amplitude"],
                          "freq_step": rip[0]["frequency"], "freq_rise": rip[1]["frequency"],
                          "seconds_step": r.seconds})
-    return {"rows": rows, "maps": maps, "runs": runs, "eps": eps_values, "meshes": meshes,
-            "rise": rise, "at": at}
+    summary = {eps: _start_summary([r for r in rows if r["eps"] == eps], maps[eps])
+               for eps in eps_values}
+    return {"rows": rows, "maps": maps, "summary": summary, "runs": runs,
+            "eps": eps_values, "meshes": meshes, "rise": rise, "at": at}
+
+
+def _range(values):
+    values = list(values)
+    return min(values), max(values)
+
+
+def _start_summary(rows, map_row):
+    """What the rows of one ε say along the meshes (``rows`` coarse to fine)."""
+    step = [r["onset_step"] for r in rows]
+    rise = [r["onset_rise"] for r in rows]
+    return {"onsets_step": step,
+            "last_step": step[-1] - step[-2] if len(step) > 1 else None,
+            "step_minus_map": step[-1] - map_row["onset_step"],
+            "rise_spread": max(rise) - min(rise),
+            "step_minus_rise": max(abs(a - b) for a, b in zip(step, rise)),
+            "ripple_step": _range(r["ripple_step"] for r in rows),
+            "freq_step": _range(r["freq_step"] for r in rows),
+            "ripple_rise": max(r["ripple_rise"] for r in rows),
+            "ripple_step_squared": rows[-1]["ripple_step"] ** 2}
 
 
 def _run_ripple(r, at):
