@@ -1,17 +1,14 @@
-"""``tests/browser/shared_results.run_once``: one computation per key in a run,
+"""``tests/shared_results.run_once``: one computation per key in a run,
 whatever the number of processes that ask at once."""
 from __future__ import annotations
 
 import json
 import multiprocessing
-import sys
 import time
-from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent / "browser"))
-from shared_results import run_once  # noqa: E402
+from shared_results import run_once
 
 
 def _ask(directory, log, key):

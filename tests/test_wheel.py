@@ -120,8 +120,14 @@ def _clean_env():
 
 
 @pytest.fixture(scope="module")
-def user_env(tmp_path_factory):
-    """The probe's output (a dict) in a fresh install of the wheel."""
+def user_env(tmp_path_factory, once_per_run):
+    """The probe's output (a dict) in a fresh install of the wheel, made once per
+    test run: the workers of pytest-xdist read the first one's (two builds at once
+    would also share the build directory of setuptools)."""
+    return once_per_run("wheel-user-env", lambda: _user_env(tmp_path_factory))
+
+
+def _user_env(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("wheel")
     times = {}
     had_build_dir = (ROOT / "build").exists()

@@ -16,10 +16,10 @@
   (``WIDTHS``), shared by every module: each module registers the scripts it
   needs with ``page_script(name, js, arg)``, and the first test that asks for
   a page loads it once and evaluates every registered script on it.
-* ``once_per_run(key, compute)``: ``compute()`` run once per test run, also
-  when the tests are spread over pytest-xdist workers: the first worker that
-  asks computes and stores the result (JSON) in a directory every worker of
-  the run shares, under a file lock; the others read it.  ``visit`` stores
+* ``once_per_run(key, compute)`` (``tests/conftest.py``): ``compute()`` run once
+  per test run, also when the tests are spread over pytest-xdist workers: the
+  first worker that asks computes and stores the result (JSON) in a directory
+  every worker of the run shares, under a file lock; the others read it.  ``visit`` stores
   each page visit this way, so a page is loaded once per width in the whole
   run, whichever worker its tests land on.
 
@@ -39,7 +39,6 @@ from pathlib import Path
 
 import pytest
 
-from shared_results import run_once
 
 ROOT = Path(__file__).resolve().parents[2]
 HTML_DIR = ROOT / "_build" / "html"
@@ -60,6 +59,36 @@ def pytest_configure(config):
     config.addinivalue_line(
         "markers", "browser: real-client tests (Playwright + chromium on the built "
         "book, and a JupyterLab session); run after the book build")
+
+
+#: tests that each take tens of seconds (a JupyterLab Run All of one chapter)
+HEAVY_MODULES = ("test_jupyterlab.py",)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Spread the heavy tests evenly through the run.
+
+    In file order the 17 JupyterLab Run All tests (30-50 s each) stand together,
+    and pytest-xdist handed them all to one worker while the other was idle for
+    minutes.  Spread over the whole list, each worker's share (``--dist
+    worksteal`` splits the list in halves, and an idle worker takes half of the
+    other's queue) holds about half of them.  Their fixtures are session-scoped,
+    so moving them between other modules' tests starts nothing again.
+    """
+    heavy = [it for it in items if it.path.name in HEAVY_MODULES]
+    if not heavy or len(heavy) == len(items):
+        return
+    light = [it for it in items if it.path.name not in HEAVY_MODULES]
+    step = len(light) / len(heavy)
+    # heavy test k goes after round((k + 1/2) * step) light tests
+    cuts = [round((k + 0.5) * step) for k in range(len(heavy))]
+    out, start = [], 0
+    for cut, it in zip(cuts, heavy):
+        out.extend(light[start:cut])
+        out.append(it)
+        start = cut
+    out.extend(light[start:])
+    items[:] = out
 
 
 def required() -> bool:
@@ -191,28 +220,6 @@ def compressing_book_server(built_book):
 def book_server(built_book):
     """Base URL (``http://127.0.0.1:PORT``) of a server of ``_build/html``."""
     yield from _serve(built_book, _QuietHandler)
-
-
-# ------------------------------------------- results shared by workers --
-
-@pytest.fixture(scope="session")
-def shared_dir(tmp_path_factory) -> Path:
-    """A directory of this test run shared by all its pytest-xdist workers.
-
-    A worker's base temporary directory is ``<run's>/popen-gwN``; its parent is
-    the run's own, made new for every run, so nothing is read from an earlier run.
-    Without xdist it is the run's base temporary directory itself."""
-    base = tmp_path_factory.getbasetemp()
-    d = (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "shared-results"
-    d.mkdir(exist_ok=True)
-    return d
-
-
-@pytest.fixture(scope="session")
-def once_per_run(shared_dir):
-    """``once_per_run(key, compute)``: ``compute()``'s JSON result, computed once in
-    the whole run (:func:`shared_results.run_once`)."""
-    return functools.partial(run_once, shared_dir)
 
 
 # --------------------------------------------------------------- browser --

@@ -245,7 +245,7 @@ def _check_links(info: dict, base: str, problems: list[str], live_ids) -> None:
                             f"no element id={frag!r} in {url.path}")
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def live_ids(browser):
     """Ids of a page after its scripts ran (MathJax equation anchors...)."""
     cache: dict[str, set[str]] = {}

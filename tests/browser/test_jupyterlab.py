@@ -137,7 +137,7 @@ class LabServer:
             pass
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def lab(tmp_path_factory):
     try:
         import jupyterlab  # noqa: F401
