@@ -212,7 +212,7 @@ def use_book_figures(shell=None):
     return None
 
 
-def make_figure(data, plot, label):
+def make_figure(data, plot, label=None, *, name=None, doc=None):
     """The figure function ``fig(**params) = plot(data(**params))[0]``.
 
     Parameters
@@ -221,10 +221,18 @@ def make_figure(data, plot, label):
         ``*_data(**params)`` returning the numbers drawn (a dict).
     plot : callable
         ``plot_*(data, ax=None)`` returning ``(fig, ax)``.
-    label : str
+    label : str, optional
         The article's figure, by LaTeX label (e.g. ``"Fig. sim06"``); kept
         as the reader knows it (``"Fig. 7 of the article"``,
-        :func:`clarinet_core.book.article.relabel`).
+        :func:`clarinet_core.book.article.relabel`).  None for a figure beyond
+        the article.
+    name : str, optional
+        The function's name, by default ``fig_`` and the name of ``plot``
+        without ``plot_``.  The explorers' slider grids and stored frames are
+        keyed by it.
+    doc : str, optional
+        The docstring, by default one that names ``label``, ``plot`` and
+        ``data``, followed by ``data``'s own.
 
     Returns
     -------
@@ -233,16 +241,19 @@ def make_figure(data, plot, label):
         :class:`!matplotlib.figure.Figure`; ``.data``, ``.plot`` and
         ``.label`` hold the parts (an explorer can call them separately).
     """
-    label = relabel(label)
+    label = None if label is None else relabel(label)
 
     @functools.wraps(data)
     def figure(**params):
         fig, _ = plot(data(**params))
         return fig
 
-    figure.__name__ = "fig_" + plot.__name__.removeprefix("plot_")
+    figure.__name__ = name or "fig_" + plot.__name__.removeprefix("plot_")
     figure.__qualname__ = figure.__name__
-    figure.__doc__ = (f"{label}: ``{plot.__name__}({data.__name__}(**params))``, as a Figure.\n\n"
-                      + inspect.cleandoc(data.__doc__ or ""))
+    if doc is None:
+        doc = (("" if label is None else f"{label}: ")
+               + f"``{plot.__name__}({data.__name__}(**params))``, as a Figure.\n\n"
+               + inspect.cleandoc(data.__doc__ or ""))
+    figure.__doc__ = inspect.cleandoc(doc)
     figure.data, figure.plot, figure.label = data, plot, label
     return figure

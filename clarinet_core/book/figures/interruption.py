@@ -143,10 +143,10 @@ def interruption_near_data(zeta=_SIM09["zeta"], eps=_SIM09["eps"], gamma0=_SIM09
     return interrupted_ramp_data(zeta, eps, gamma0, x0, gamma_M, digits, order, reference)
 
 
-fig_interruption_below = make_figure(interruption_below_data, plot_interrupted_ramp, "Fig. sim06")
-fig_interruption_below.__name__ = "fig_interruption_below"
-fig_interruption_near = make_figure(interruption_near_data, plot_interrupted_ramp, "Fig. sim09")
-fig_interruption_near.__name__ = "fig_interruption_near"
+fig_interruption_below = make_figure(interruption_below_data, plot_interrupted_ramp, "Fig. sim06",
+                                     name="fig_interruption_below")
+fig_interruption_near = make_figure(interruption_near_data, plot_interrupted_ramp, "Fig. sim09",
+                                    name="fig_interruption_near")
 
 
 # --------------------------------------------------------------------------

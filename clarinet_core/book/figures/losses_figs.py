@@ -5,7 +5,9 @@ theory of :mod:`clarinet_core`, with ``lam``; the data functions are the named c
 ``lossy_*`` of :mod:`clarinet_core.experiments.cases`, computed once) and a ``plot_*(data, ax=None)`` that
 draws it and returns ``(fig, ax)``; ``fig_*(**params)`` chains the two and
 returns the Figure, for the static cell and for the explorers
-(:func:`clarinet_core.book.explorer.explorer`).
+(:func:`clarinet_core.book.explorer.explorer`), whose live pictures keep the
+data per parameter set and redraw into a kept figure (``fig_*.data``,
+``fig_*.plot``), so that the live picture is the static one.
 """
 from __future__ import annotations
 
@@ -19,7 +21,7 @@ from clarinet_core.book.fmt import number
 from clarinet_core.theory.envelope import I_tilde
 from clarinet_core.theory.fixed_point import gamma_st
 from clarinet_core.numerics.conventions import W_MACRO
-from clarinet_core.book.figures._style import COLORS, new_figure
+from clarinet_core.book.figures._style import COLORS, make_figure, new_figure
 
 __all__ = ["gamma_st_data", "plot_gamma_st", "fig_gamma_st",
            "I_tilde_data", "plot_I_tilde", "fig_I_tilde",
@@ -76,9 +78,8 @@ def _plot_gamma_st_marked(data, ax=None):
     return plot_gamma_st(data["curves"], ax=ax, lam=data["lam"], zeta=data["zeta"])
 
 
-def fig_gamma_st(zetas=(0.2, 0.35, 0.5, 0.8), lam=None, zeta=None, eps=None, sigma=None):
-    """Figure: γ_st vs λ; ``lam``/``zeta`` mark one point (explorer)."""
-    return _plot_gamma_st_marked(_gamma_st_marked_data(zetas, lam, zeta, eps, sigma))[0]
+fig_gamma_st = make_figure(_gamma_st_marked_data, _plot_gamma_st_marked, name="fig_gamma_st",
+                           doc="Figure: γ_st vs λ; ``lam``/``zeta`` mark one point (explorer).")
 
 
 # --------------------------------------------------------------------------
@@ -117,9 +118,8 @@ def _plot_I_tilde_explorer(data, ax=None):
     return plot_I_tilde(data["curves"], ax=ax, gamma0=data["gamma0"])
 
 
-def fig_I_tilde(zeta=0.5, lam=0.95, eps=0.05, sigma=None, gamma0=None):
-    """Figure for the explorer: λ = 1 and the chosen λ."""
-    return _plot_I_tilde_explorer(_I_tilde_explorer_data(zeta, lam, eps, sigma, gamma0))[0]
+fig_I_tilde = make_figure(_I_tilde_explorer_data, _plot_I_tilde_explorer, name="fig_I_tilde",
+                          doc="Figure for the explorer: Ĩ at λ = 1 and at the chosen λ.")
 
 
 # --------------------------------------------------------------------------
@@ -167,9 +167,9 @@ def _dyn_bif_explorer_data(zeta=0.5, lam=0.95, eps=1e-3, sigma=0.0, gamma0=0.0, 
     return dyn_bif_data(zeta, lam, eps, gamma0, x0, sigma=_no_noise(sigma))
 
 
-def fig_dyn_bif(zeta=0.5, lam=0.95, eps=1e-3, sigma=0.0, gamma0=0.0, x0=0.0):
-    """Figure: the lossy dynamic bifurcation diagram at a = 1e-12, 1e-45, 1e-200."""
-    return plot_dyn_bif(_dyn_bif_explorer_data(zeta, lam, eps, sigma, gamma0, x0))[0]
+fig_dyn_bif = make_figure(
+    _dyn_bif_explorer_data, plot_dyn_bif, name="fig_dyn_bif",
+    doc="Figure: the lossy dynamic bifurcation diagram at a = 1e-12, 1e-45, 1e-200.")
 
 
 # --------------------------------------------------------------------------
@@ -221,18 +221,12 @@ def _sim09_lossy_data(zeta=0.5, lam=0.95, eps=0.005, sigma=0.0, gamma0=1e-4, x0=
     return interrupted_data(zeta, lam, eps, gamma0, x0, gamma_M, digits, _no_noise(sigma))
 
 
-def fig_sim06_lossy(zeta=0.5, lam=0.95, eps=0.01, sigma=0.0, gamma0=1e-4, x0=0.5,
-                    gamma_M=0.6, digits=60):
-    """Lossy counterpart of Fig. sim06 (interruption below the dynamic threshold)."""
-    return plot_interrupted(_sim06_lossy_data(zeta, lam, eps, sigma, gamma0, x0, gamma_M,
-                                              digits))[0]
-
-
-def fig_sim09_lossy(zeta=0.5, lam=0.95, eps=0.005, sigma=0.0, gamma0=1e-4, x0=0.5,
-                    gamma_M=0.9, digits=60):
-    """Lossy counterpart of Fig. sim09 (interruption near the dynamic threshold)."""
-    return plot_interrupted(_sim09_lossy_data(zeta, lam, eps, sigma, gamma0, x0, gamma_M,
-                                              digits))[0]
+fig_sim06_lossy = make_figure(
+    _sim06_lossy_data, plot_interrupted, name="fig_sim06_lossy",
+    doc="Lossy counterpart of Fig. sim06 (interruption below the dynamic threshold).")
+fig_sim09_lossy = make_figure(
+    _sim09_lossy_data, plot_interrupted, name="fig_sim09_lossy",
+    doc="Lossy counterpart of Fig. sim09 (interruption near the dynamic threshold).")
 
 
 # --------------------------------------------------------------------------
@@ -275,9 +269,8 @@ def _plot_gamma_dt_marked(data, ax=None):
     return fig, ax
 
 
-def fig_gamma_dt(zeta=0.5, eps=1e-3, gamma0=0.0, sigma=0.0, lam=None, n_lam=9):
-    """Figure: γ_dt against λ (the explorer marks ``lam``)."""
-    return _plot_gamma_dt_marked(_gamma_dt_marked_data(zeta, eps, gamma0, sigma, lam, n_lam))[0]
+fig_gamma_dt = make_figure(_gamma_dt_marked_data, _plot_gamma_dt_marked, name="fig_gamma_dt",
+                           doc="Figure: γ_dt against λ (the explorer marks ``lam``).")
 
 
 # --------------------------------------------------------------------------
@@ -329,10 +322,9 @@ def _static_diagram_explorer_data(zeta=0.5, lam=0.9, gamma_max=2.5, eps=None, si
     return static_diagram_data(zeta, lam, gamma_max)
 
 
-def fig_static_diagram(zeta=0.5, lam=0.9, gamma_max=2.5, eps=None, sigma=None):
-    """Figure: the static bifurcation diagram with losses."""
-    return plot_static_diagram(_static_diagram_explorer_data(zeta, lam, gamma_max, eps,
-                                                             sigma))[0]
+fig_static_diagram = make_figure(_static_diagram_explorer_data, plot_static_diagram,
+                                 name="fig_static_diagram",
+                                 doc="Figure: the static bifurcation diagram with losses.")
 
 
 def lam_slider(value=0.95, lo=0.8, hi=1.0):
@@ -342,21 +334,6 @@ def lam_slider(value=0.95, lo=0.8, hi=1.0):
                                readout_format=".3f", continuous_update=False,
                                style={"description_width": "initial"})
 
-
-# The explorers' two parts (clarinet_core.book.live.LiveFigure): the data kept
-# per parameter set and computed ahead for the neighbouring slider values, the
-# drawing redone into the kept figure; each fig_* above is plot(data(**kw))[0],
-# so that the live picture is the static one.
-for _fig, _data, _plot in ((fig_gamma_st, _gamma_st_marked_data, _plot_gamma_st_marked),
-                           (fig_I_tilde, _I_tilde_explorer_data, _plot_I_tilde_explorer),
-                           (fig_dyn_bif, _dyn_bif_explorer_data, plot_dyn_bif),
-                           (fig_sim06_lossy, _sim06_lossy_data, plot_interrupted),
-                           (fig_sim09_lossy, _sim09_lossy_data, plot_interrupted),
-                           (fig_gamma_dt, _gamma_dt_marked_data, _plot_gamma_dt_marked),
-                           (fig_static_diagram, _static_diagram_explorer_data,
-                            plot_static_diagram)):
-    _fig.data, _fig.plot = _data, _plot
-del _fig, _data, _plot
 
 #: explorer updates of the chapter, timed by ``make benchmark`` (their sliders'
 #: start values)

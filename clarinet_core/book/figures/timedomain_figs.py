@@ -25,7 +25,7 @@ from matplotlib.ticker import NullFormatter
 import clarinet_core as cc
 from clarinet_core.experiments import cases as X
 from clarinet_core.experiments import openwind as td
-from clarinet_core.book.figures._style import COLORS, new_figure
+from clarinet_core.book.figures._style import COLORS, make_figure, new_figure
 
 __all__ = ["ZETA", "GAMMA0", "CONVERGENCE_EPS", "CONVERGENCE_MESHES",
            "CONVERGENCE_GAMMA_END", "WORK_MESH", "REED_MESH", "REED_FREQS", "REED_QS",
@@ -319,16 +319,12 @@ def _plot_explorer(data, ax=None):
     return fig, (a1, a2)
 
 
-def fig_explorer(eps=0.01, zeta=ZETA, mesh="fine", losses=False,
-                 radiation=False, reed=False):
-    """Explorer figure: openwind's envelope and pressure for one configuration,
-    with the map's (same ε, ζ).  Returns a Figure."""
-    return _plot_explorer(_explorer_data(eps, zeta, mesh, losses, radiation, reed))[0]
-
-
 # the explorer's two parts (clarinet_core.book.live.LiveFigure): the runs kept
 # per parameter set, the drawing redone into the kept figure
-fig_explorer.data, fig_explorer.plot = _explorer_data, _plot_explorer
+fig_explorer = make_figure(
+    _explorer_data, _plot_explorer, name="fig_explorer",
+    doc="""Explorer figure: openwind's envelope and pressure for one configuration,
+    with the map's (same ε, ζ).  Returns a Figure.""")
 
 
 #: the chapter's explorer at its start (``make benchmark``; the openwind runs
