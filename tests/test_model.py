@@ -129,3 +129,26 @@ def test_property_G_monotone_on_each_side_of_the_superstable_pressure(x, g, z):
         assert slope < 0
     elif 1e-3 < delta < gss - 1e-3:
         assert slope > 0
+
+
+def test_open_reed_solver_on_arrays_is_the_scalar_solver_bit_for_bit():
+    # _solve_open_float64 replays _solve_open's operations element by element: the
+    # same roots to the last bit, over the open-reed range e in [0, 1] (small,
+    # moderate and near-closing e) and ζ from 1e-10 to 0.999
+    import math as _m
+    from clarinet_core.model.raman import _solve_open, _solve_open_float64
+    rng = np.random.default_rng(7)
+    e = np.concatenate([rng.random(2000), 10 ** rng.uniform(-300, 0, 2000),
+                        1 - 10 ** rng.uniform(-17, 0, 2000), [0.0, 1.0, 5e-324, 1 - 2 ** -53]])
+    z = np.concatenate([rng.random(2000), 10 ** rng.uniform(-10, 0, 2000),
+                        rng.uniform(0.01, 0.999, 2000), [0.5, 0.5, 0.5, 0.5]])
+    scalar = np.array([_solve_open(float(a), float(b), _m.sqrt) for a, b in zip(e, z)])
+    vector = _solve_open_float64(e, z)
+    np.testing.assert_array_equal(vector.view(np.int64), scalar.view(np.int64))
+
+
+def test_open_reed_solver_on_arrays_keeps_the_shape():
+    from clarinet_core.model.raman import _solve_open_float64
+    out = _solve_open_float64(np.full((2, 3), 0.25), 0.0)
+    # ζ = 0: X² = e, so X = 0.5 exactly
+    assert out.shape == (2, 3) and np.all(out == 0.5)

@@ -150,6 +150,29 @@ def test_round_trip_envelope_takes_the_max_per_round_trip():
 # --------------------------------------------------------------------------
 # openwind against the map
 # --------------------------------------------------------------------------
+def test_the_chapters_imports_do_not_import_openwind():
+    # what a chapter's first cell imports (the named cases, the ledger) leaves
+    # openwind unloaded: it costs about 2 s and only a simulation needs it
+    import subprocess
+    import sys
+    code = ("import sys, clarinet_core, clarinet_core.experiments.cases, "
+            "clarinet_core.book.claims; print('openwind' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["False"]
+
+
+def test_version_and_reed_are_openwinds_own():
+    # the metadata's version is the package's, and the reed is openwind's
+    # WOODWIND_REED_SCALED (κ 0.35, 2700 Hz, Q 6: its source, Chabassier & Auvray)
+    import openwind
+    from openwind.technical import default_excitator_parameters as D
+    assert td.OPENWIND_VERSION == openwind.__version__
+    reed = {k: float(D.WOODWIND_REED_SCALED[k]) for k in ("kappa", "pulsation", "qfactor")}
+    assert {**td.CLARINET_REED} == dict(td.CLARINET_REED) == reed
+    assert td.CLARINET_REED["pulsation"] == pytest.approx(2 * math.pi * 2700)
+
+
 def test_openwind_flow_sign_gives_the_lossless_reflection():
     # lossless, perfectly open bore: the incoming wave is the outgoing wave of
     # one round trip earlier with the opposite sign, y(t) = -x(t - τ)

@@ -44,7 +44,9 @@ environment variable ``CLARINET_OPENWIND_CACHE`` to use another directory.
 """
 from __future__ import annotations
 
+import collections.abc
 import contextlib
+import importlib.metadata
 import io
 import math
 import numbers
@@ -70,12 +72,14 @@ __all__ = ["OPENWIND_VERSION", "QUASI_STATIC_REED", "CLARINET_REED",
            "cache_dir", "sound_speed", "round_trip_time", "rate_from_eps",
            "eps_from_rate", "effective_lambda", "bore_static_threshold"]
 
+# openwind is imported by the functions that run it, not here: its import takes
+# about 2 s (scipy.stats, matplotlib, h5py), and every chapter imports this
+# module through the named cases and the ledger, most of them to run nothing.
 try:
-    import openwind
-    #: the version of openwind that runs the simulations (None if it is not installed)
-    OPENWIND_VERSION = openwind.__version__
-except ImportError:                                   # pragma: no cover
-    openwind = None
+    #: the version of openwind that runs the simulations (None if it is not
+    #: installed), read from its metadata
+    OPENWIND_VERSION = importlib.metadata.version("openwind")
+except importlib.metadata.PackageNotFoundError:       # pragma: no cover
     OPENWIND_VERSION = None
 
 
@@ -85,25 +89,47 @@ QUASI_STATIC_REED = {"kappa": 0.01, "pulsation": 2 * math.pi * 20e3,
                      "qfactor": 0.5}
 
 
+@cached
 def _openwind_reed_defaults():
     """openwind's clarinet-like reed (``WOODWIND_REED_SCALED``, median values
     of Chabassier & Auvray, DAFx 2022), read from openwind itself."""
-    if openwind is None:                              # pragma: no cover
+    if OPENWIND_VERSION is None:                      # pragma: no cover
         return {}
     from openwind.technical import default_excitator_parameters as D
     return dict(D.WOODWIND_REED_SCALED)
 
 
-_OW_REED = _openwind_reed_defaults()
+def _contact():
+    """Contact law and scaling of the reed (from openwind's defaults; the scaling
+    does not change the dimensionless solution)."""
+    d = _openwind_reed_defaults()
+    return {k: d.get(k) for k in ("contact_stifness", "contact_exponent", "opening",
+                                  "closing_pressure")}
 
-#: openwind's realistic clarinet reed — κ, pulsation (rad/s) and Q.
-CLARINET_REED = {k: float(_OW_REED[k]) for k in ("kappa", "pulsation", "qfactor")} \
-    if _OW_REED else {}
 
-#: Contact law and scaling of the reed (from openwind's defaults; the scaling
-#: does not change the dimensionless solution).
-_CONTACT = {k: _OW_REED.get(k) for k in ("contact_stifness", "contact_exponent",
-                                         "opening", "closing_pressure")}
+class _OpenwindReed(collections.abc.Mapping):
+    """κ, pulsation and Q of openwind's clarinet reed, read from openwind when
+    first asked for (a dict's reading: ``REED["kappa"]``, ``**REED``)."""
+
+    def _values(self):
+        d = _openwind_reed_defaults()
+        return {k: float(d[k]) for k in ("kappa", "pulsation", "qfactor")} if d else {}
+
+    def __getitem__(self, key):
+        return self._values()[key]
+
+    def __iter__(self):
+        return iter(self._values())
+
+    def __len__(self):
+        return len(self._values())
+
+    def __repr__(self):
+        return repr(self._values())
+
+
+#: openwind's realistic clarinet reed — κ, pulsation (rad/s) and Q (a mapping).
+CLARINET_REED = _OpenwindReed()
 
 #: Named meshes — ``(l_ele, order)``.  ``None`` lets openwind choose.  "converged"
 #: is the finest mesh of the convergence study (the name is kept for the callers);
@@ -326,15 +352,16 @@ def _ramp(gamma0, eps, tau, rise):
 
 def _simulate_openwind(P):
     """Run openwind for ``P`` and return the full-rate arrays."""
-    if openwind is None:                              # pragma: no cover
+    if OPENWIND_VERSION is None:                      # pragma: no cover
         raise ImportError("openwind is not installed (pip install openwind==0.12.4)")
     from openwind import Player, simulate
+    contact = _contact()
     tau = P.tau
     player = Player({"excitator_type": "Reed1dof_scaled",
                      "gamma": _ramp(P.gamma0, P.eps, tau, P.rise),
                      "zeta": float(P.zeta), "kappa": float(P.kappa),
                      "pulsation": float(P.pulsation), "qfactor": float(P.qfactor),
-                     "model": "inwards", **_CONTACT})
+                     "model": "inwards", **contact})
     geom = [[0.0, float(P.radius)], [float(P.length), float(P.radius)]]
     t0 = time.perf_counter()
     with contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
@@ -350,7 +377,7 @@ def _simulate_openwind(P):
     reed = np.asarray(rec.values[label + "y"], float)
     ph = _physics(P.temperature)
     zc = float(ph.rho(0)) * float(ph.c(0)) / (math.pi * P.radius ** 2)
-    pc = float(_CONTACT["closing_pressure"])
+    pc = float(contact["closing_pressure"])
     p = pressure / pc
     # openwind records the flow leaving the bore towards the reed: the map's
     # u (into the bore) is its opposite (checked in the tests: y(t) = -x(t-τ))
@@ -361,9 +388,9 @@ def _simulate_openwind(P):
 
 
 @cached(persist=True, memory=False, directory=cache_dir,
-        depends=(_simulate_openwind, _ramp, ramp_gamma, smooth_step, _physics, RunParams,
-                 round_trip_time, sound_speed))
-def openwind_raw(params, openwind_version=OPENWIND_VERSION, contact=_CONTACT):
+        depends=(_simulate_openwind, _contact, _ramp, ramp_gamma, smooth_step, _physics,
+                 RunParams, round_trip_time, sound_speed))
+def openwind_raw(params, openwind_version=OPENWIND_VERSION, contact=None):
     """openwind's raw output for ``params``, stored on disk.
 
     Only this, the expensive part, is stored: it is keyed by the parameters,
@@ -378,8 +405,8 @@ def openwind_raw(params, openwind_version=OPENWIND_VERSION, contact=_CONTACT):
     params : RunParams
         Validated parameters.
     openwind_version, contact
-        Enter the key only (their defaults: the installed openwind and
-        openwind's contact law of the reed).
+        Enter the key only (their defaults: the installed openwind, and None
+        for openwind's own contact law of the reed, which its version fixes).
 
     Returns
     -------

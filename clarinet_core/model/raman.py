@@ -240,6 +240,44 @@ def _solve_open(e, zeta, sqrt, X0=None):
     return X
 
 
+def _solve_open_float64(e, zeta):
+    """:func:`_solve_open` on float64 arrays (no start given): each element goes
+    through the same operations as the scalar solver, so the roots are the same,
+    bit for bit, in one pass of array arithmetic instead of a Python loop."""
+    e, zeta = np.broadcast_arrays(np.asarray(e, float), np.asarray(zeta, float))
+    shape = e.shape
+    e, zeta = e.ravel(), zeta.ravel()
+    with np.errstate(invalid="ignore"):
+        out = np.where(e <= 0, 0 * e, 1 + 0 * e)
+    todo = np.flatnonzero((e > 0) & (e < 1))
+    e, zeta = e[todo], zeta[todo]
+    lo, hi = np.zeros_like(e), np.ones_like(e)
+    X = 2 * e / (zeta + np.sqrt(zeta * zeta + 4 * e))
+    ht = _half_tol(53)
+    for _ in range(4 * 53 + 50):
+        if not todo.size:
+            break
+        X2 = X * X
+        f = X2 + zeta * X * (1 - X2) - e
+        root = f == 0
+        lo = np.where(f < 0, X, lo)
+        hi = np.where(f > 0, X, hi)
+        df = 2 * X + zeta * (1 - 3 * X2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            Xn = X - f / df
+        newton = (lo < Xn) & (Xn < hi)
+        Xn = np.where(newton, Xn, (lo + hi) / 2)
+        done = (newton & (np.abs(Xn - X) <= ht * np.abs(Xn))) | ~((lo < Xn) & (Xn < hi)) \
+            | (hi - lo <= 4 * ht * ht * hi)
+        out[todo[root]] = X[root]
+        finished = done & ~root
+        out[todo[finished]] = Xn[finished]
+        keep = ~(root | done)
+        todo, e, zeta, lo, hi, X = todo[keep], e[keep], zeta[keep], lo[keep], hi[keep], Xn[keep]
+    out[todo] = X                   # the scalar solver returns X after its last step
+    return out.reshape(shape)
+
+
 def _solve_open_top(ep, zeta, d0=None):
     """Root δ = 1 - X in [0, 1/2] of the open-reed equation written from the
     reed-closing end: 1 - h(1-δ) = 2(1-ζ)δ - (1-3ζ)δ² - ζδ³ = ep (ep = 1 - e

@@ -39,7 +39,8 @@ from clarinet_core.numerics.arith import (reads_numbers, MPFR, as_result as _as_
                                           check_range, check_zeta, is_hp, is_lossless,
                                           is_mp, log_abs, param_mpf, param_mpfr,
                                           param_reader, sqrt_of)
-from clarinet_core.model.raman import F, G, _G_array, _G_scalar, _solve_open, sqrt_gamma_ss
+from clarinet_core.model.raman import (F, G, _G_array, _G_scalar, _solve_open,
+                                      _solve_open_float64, sqrt_gamma_ss)
 
 __all__ = ["GAMMA_ST", "beta", "lam_min", "check_loss", "gamma_st", "sqrt_gamma_st",
            "gamma_st_small_loss", "gamma_ss", "gamma_extinction", "gamma_beating",
@@ -207,7 +208,7 @@ def fixed_point_s(gamma, zeta, *, lam=1.0):
     k = np.asarray(_kappa(np.asarray(zeta, float), float(lam)), float)
     if not k.any():
         return _as_result(np.sqrt(g))
-    out = np.vectorize(lambda v, kk: _solve_h(float(v), float(kk)), otypes=[float])(g, k)
+    out = np.where(k == 0, np.sqrt(g), _solve_open_float64(g, k))
     return _as_result(out)
 
 
