@@ -208,9 +208,12 @@ format-check: setup
 import-contract: setup
 	$(VBIN)/lint-imports
 
+# --dist worksteal: each worker starts on its half of the tests and an idle
+# one takes the tail of the other's queue (tests/conftest.py puts the wheel's
+# module first); --hypothesis-profile=ci: the same examples in every run.
 unit-tests: setup format-check import-contract
 	@if [ -d tests ]; then \
-	  rc=0; $(VPY) -m pytest tests/ --ignore=tests/browser -n $(TEST_WORKERS) --durations=10 || rc=$$?; \
+	  rc=0; $(VPY) -m pytest tests/ --ignore=tests/browser -n $(TEST_WORKERS) --dist worksteal --hypothesis-profile=ci --durations=10 || rc=$$?; \
 	  if [ $$rc -eq 5 ]; then echo "pytest: no unit tests collected in tests/ (exit 5), continuing"; \
 	  elif [ $$rc -ne 0 ]; then exit $$rc; fi; \
 	else echo "no tests/ directory, skipping unit tests"; fi
@@ -218,7 +221,9 @@ unit-tests: setup format-check import-contract
 # Real clients (tests/browser/, marker `browser`): Playwright + Debian
 # chromium on the built book served from 127.0.0.1, and a JupyterLab session
 # (run all, move a slider), on $(TEST_WORKERS) workers that share each page visit
-# (conftest.once_per_run). Needs _build/html (`make html`); with
+# (conftest.once_per_run), with --dist worksteal and the JupyterLab Run All
+# tests spread through the list (tests/browser/conftest.py), so that both
+# workers get about half of them. Needs _build/html (`make html`); with
 # BROWSER_TESTS_REQUIRED=1 a missing book or chromium is a failure, not a skip.
 # Chromium: the one `make chromium` checked ($CHROMIUM, else `chromium` on
 # PATH), exported as $CHROMIUM (read by tests/browser/conftest.py).
@@ -226,7 +231,7 @@ browser-tests: chromium setup
 	@t0=$$(date +%s); rc=0; \
 	CHROMIUM="$${CHROMIUM:-$$(command -v chromium)}"; export CHROMIUM; \
 	BROWSER_TESTS_REQUIRED=1 $(VPY) -m pytest tests/browser -m browser -rs --durations=10 \
-	  -n $(TEST_WORKERS) || rc=$$?; \
+	  -n $(TEST_WORKERS) --dist worksteal || rc=$$?; \
 	echo "browser tests: exit $$rc in $$(( $$(date +%s) - t0 )) s"; exit $$rc
 
 NBVAL_OPTS := --nbval-lax --nbval-current-env --nbval-cell-timeout=600 book/
@@ -236,15 +241,16 @@ nbval: setup
 
 # nbval in the book's static-explorer mode, keeping each executed chapter
 # (outputs and widget state) in $(NB_CACHE) for `make html REUSE_EXECUTED=1`
-# (tests/plugins/nbval_cache.py).  The chapters run one after the other: each
-# computes its explorer frames in two processes already.  Two chapters at once
-# on two workers (the plugin works there too: -n 2 --dist loadfile) took 483 s
-# in one run, against 439 s one after the other before; that run also lacked
-# compiled bytecode and had six more openwind runs, so it settles nothing.
+# (tests/plugins/nbval_cache.py).  Two chapters at once, a whole chapter per
+# worker (--dist loadfile), chapter 15's openwind runs first and the ledger of
+# chapter 18 last (the plugin orders them): 460 s against 616 s one after the
+# other in the same conditions, where chapter 15's runs kept one core idle for
+# four minutes.
 nbval-for-book: setup
 	rm -rf $(NB_CACHE)
 	CLARINET_STATIC_EXPLORERS=1 CLARINET_NBVAL_CACHE=$(NB_CACHE) \
-	  PYTHONPATH=tests/plugins $(VPY) -m pytest -p nbval_cache $(NBVAL_OPTS)
+	  PYTHONPATH=tests/plugins $(VPY) -m pytest -p nbval_cache -n $(TEST_WORKERS) \
+	  --dist loadfile $(NBVAL_OPTS)
 
 # ------------------------------------------------------------- notebooks --
 

@@ -33,6 +33,23 @@ import pytest
 
 ENV_VAR = "CLARINET_NBVAL_CACHE"
 
+#: chapters run first and last when the chapters are spread over pytest-xdist
+#: workers (``--dist loadfile``): chapter 15 runs every openwind simulation (about
+#: 4 minutes, the longest chapter by far), so that it starts at once on one worker
+#: while the other goes through the rest; chapter 18's ledger reads those
+#: simulations from the disk cache, so it comes last (run before they are stored,
+#: it computes them a second time)
+FIRST = ("15_real_simulator.ipynb",)
+LAST = ("18_reproduction.ipynb",)
+
+
+def pytest_collection_modifyitems(config, items):
+    def rank(item):
+        name = item.path.name
+        return 0 if name in FIRST else 2 if name in LAST else 1
+
+    items.sort(key=rank)   # stable: the cells of a notebook keep their order
+
 
 def pytest_configure(config):
     path = os.environ.get(ENV_VAR, "").strip()
