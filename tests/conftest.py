@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 from hypothesis import settings
 
-from shared_results import run_once
+from shared_results import file_lock, run_once
 
 # `make unit-tests` runs with --hypothesis-profile=ci: the same examples in every
 # run, so that a failure found by one run is found again by the next and by the
@@ -59,3 +59,13 @@ def once_per_run(shared_dir):
     """``once_per_run(key, compute)``: ``compute()``'s JSON result, computed once in
     the whole run (:func:`shared_results.run_once`)."""
     return functools.partial(run_once, shared_dir)
+
+
+@pytest.fixture(scope="session")
+def machine_use(shared_dir):
+    """``machine_use(exclusive)``: a lock over the workers of the run.  Tests that
+    load the machine (a JupyterLab Run All) hold it shared; a test that measures
+    a time the load would change (a page's paint) holds it alone, so that it never
+    runs beside one of them on the other worker."""
+    return lambda exclusive=False: file_lock(shared_dir / "machine-use.lock",
+                                             shared=not exclusive)

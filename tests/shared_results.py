@@ -14,10 +14,12 @@ from pathlib import Path
 
 
 @contextlib.contextmanager
-def file_lock(path: Path):
-    """An exclusive lock on the file ``path`` (made if missing), held in the block."""
+def file_lock(path: Path, shared: bool = False):
+    """A lock on the file ``path`` (made if missing), held in the block: exclusive,
+    or with ``shared`` one that other shared holders may hold at the same time
+    (and that an exclusive one waits for)."""
     with open(path, "a") as f:
-        fcntl.flock(f, fcntl.LOCK_EX)
+        fcntl.flock(f, fcntl.LOCK_SH if shared else fcntl.LOCK_EX)
         try:
             yield
         finally:

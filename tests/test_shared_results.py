@@ -57,3 +57,29 @@ def test_a_failed_computation_stores_nothing(tmp_path):
         run_once(tmp_path, "k", fail)
     assert run_once(tmp_path, "k", lambda: [3]) == [3]
     assert json.loads((tmp_path / "k.json").read_text()) == [3]
+
+
+def _try_lock(path, op):
+    """Whether ``op`` (fcntl.LOCK_SH or LOCK_EX) is granted at once on a new open
+    file description of ``path`` (flock locks of two descriptions conflict, also
+    in one process)."""
+    import fcntl
+    with open(path, "a") as f:
+        try:
+            fcntl.flock(f, op | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return False
+        fcntl.flock(f, fcntl.LOCK_UN)
+        return True
+
+
+def test_a_shared_lock_admits_shared_holders_and_keeps_out_an_exclusive_one(tmp_path):
+    import fcntl
+    from shared_results import file_lock
+    path = tmp_path / "machine-use.lock"
+    with file_lock(path, shared=True):
+        assert _try_lock(path, fcntl.LOCK_SH) is True
+        assert _try_lock(path, fcntl.LOCK_EX) is False
+    with file_lock(path):                    # exclusive: keeps out shared holders too
+        assert _try_lock(path, fcntl.LOCK_SH) is False
+    assert _try_lock(path, fcntl.LOCK_EX) is True

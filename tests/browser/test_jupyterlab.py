@@ -280,7 +280,13 @@ def _menu(page, menu, item):
 # the test
 # ---------------------------------------------------------------------------
 @pytest.mark.parametrize("notebook", list(CHAPTERS))
-def test_run_all_and_move_a_slider(browser, lab, notebook, tmp_path):
+def test_run_all_and_move_a_slider(browser, lab, notebook, tmp_path, machine_use):
+    # the Run All loads the machine: the paint timings of test_light_pages wait
+    with machine_use():
+        _run_all_and_move_a_slider(browser, lab, notebook, tmp_path)
+
+
+def _run_all_and_move_a_slider(browser, lab, notebook, tmp_path):
     explorer_index = CHAPTERS[notebook]
     workspace = re.sub(r"\W", "-", notebook)
     context = browser.new_context(viewport={"width": 1400, "height": 1000})

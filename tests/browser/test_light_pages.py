@@ -139,9 +139,11 @@ def test_a_page_fetches_only_the_frames_its_explorers_show(loads):
 
 @pytest.mark.parametrize("rank", range(N_HEAVIEST))
 def test_the_heaviest_pages_paint_within_3_s_at_5_mbit(browser, compressing_book_server,
-                                                        loads, rank):
+                                                        loads, rank, machine_use):
     page_name = sorted(loads, key=lambda p: -loads[p]["wire"])[rank]
-    v = _visit(browser, f"{compressing_book_server}/{page_name}.html", throttle=True)
+    # a time: measured while no JupyterLab Run All loads the other worker
+    with machine_use(exclusive=True):
+        v = _visit(browser, f"{compressing_book_server}/{page_name}.html", throttle=True)
     fcp = v["paint"].get("first-contentful-paint")
     frame = v["first_frame"]
     print(f"{page_name} at {MBIT_S} Mbit/s: first contentful paint "
