@@ -452,7 +452,7 @@ def run(params=None, use_cache=True, **kwargs):
     x_full, _ = waves_from_pressure_flow(p, u)
     # |w| is measured from the invariant curve at the linear ramp's γ, which the
     # rise joins at its end: the curve is not defined at γ = 0
-    ramp = P.gamma0 + P.eps * ts / tau
+    ramp = ramp_gamma(ts, P.gamma0, P.eps, tau)
     env_g, env_w = round_trip_envelope(
         ts, deviation(x_full, ramp, P.zeta, P.eps), tau, ramp)
     # resample on a uniform grid (plots, audio, explorer)

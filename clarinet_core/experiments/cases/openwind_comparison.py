@@ -79,7 +79,7 @@ def openwind_map_reference(zeta, eps, gamma0, gamma_end, length=0.5, temperature
     duration = (gamma_end - gamma0) / eps * tau
     t, g, x, p = _ts.map_signal(zeta, eps, gamma0, duration, tau, rise=rise)
     # |w| from the invariant curve at the linear ramp's γ, as for openwind's runs
-    ramp = gamma0 + eps * t / tau
+    ramp = _ts.ramp_gamma(t, gamma0, eps, tau)
     env = _ts.round_trip_envelope(t, _ts.deviation(x, ramp, zeta, eps), tau, ramp)
     onset_signal = _ts.onset(t, p, g, tau)[1]
     n = int(round((gamma_end - gamma0) / eps))
@@ -221,7 +221,7 @@ def _run_ripple(r, at):
     openwind's own time steps (the raw run, not the resampled signal)."""
     raw, _ = _td.openwind_raw.call(r.params)
     P = r.params
-    ramp = P.gamma0 + P.eps * raw["ts"] / P.tau
+    ramp = _ts.ramp_gamma(raw["ts"], P.gamma0, P.eps, P.tau)
     x, _ = _ts.waves_from_pressure_flow(raw["p"], raw["u"])
     w = _ts.deviation(x, ramp, P.zeta, P.eps)
     return _ts.high_frequency_ripple(raw["ts"], w, P.tau, ramp, at)
