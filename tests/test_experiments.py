@@ -64,6 +64,23 @@ def test_run_thresholds_is_observed_threshold_per_run():
     assert w[n0] > 0.1 and np.all(w[n_st:n0] <= 0.1)
 
 
+def test_run_thresholds_is_nan_for_a_run_that_never_reaches_the_level():
+    # a run held at the fixed point never leaves it: |x_n - x*(γ_n)| = 0 <= 0.1
+    g = np.linspace(0.1, 0.6, 51)
+    still = np.asarray(cc.fixed_point(g, 0.5), float)
+    away = still + np.where(g > 0.5, 0.2, 0.0)      # leaves by 0.2 from γ > 0.5 on
+    th = X.run_thresholds(g, np.stack([still, away]), 0.5)
+    assert np.isnan(th[0]) and th[1] == int(np.argmax(g > 0.5))
+
+
+def test_run_thresholds_names_a_run_of_the_wrong_length():
+    g = np.linspace(0.1, 0.6, 51)
+    with pytest.raises(ValueError, match="X must hold runs of the length of gamma"):
+        X.run_thresholds(g, np.zeros((3, 50)), 0.5)
+    with pytest.raises(ValueError, match="zeta"):
+        X.run_thresholds(g, np.zeros((3, 51)), 1.5)
+
+
 def test_dynamic_thresholds_predictions_use_sigma_equal_precision():
     r = X.dynamic_thresholds(eps=1e-2, digits=(12,))
     assert r["predicted_sigma_a"][0] == cc.dynamic_threshold(0.5, 1e-2, 0.0, sigma=1e-12, noise_on="x")

@@ -716,6 +716,12 @@ def G(x, gamma, zeta, *, lam=1.0):
         inputs beyond ±1e300.
     """
     _check_inputs(x, gamma, zeta, lam)
+    return _G_step(x, gamma, zeta, lam)
+
+
+def _G_step(x, gamma, zeta, lam=1.0):
+    """:func:`G` without its checks, for the inner loops of a caller that checked
+    its inputs (the same operations, so the same numbers)."""
     kind = _kind(x, gamma, zeta, lam)     # a high-precision λ is a high-precision call
     if kind == "mp":
         return _G_mp(x, gamma, zeta, lam)[0]
@@ -907,6 +913,11 @@ def G_inverse(x, gamma, zeta, *, lam=1.0):
         If ``x`` is outside the image of that branch.
     """
     _check_inputs(x, gamma, zeta, lam)
+    return _G_inverse_step(x, gamma, zeta, lam)
+
+
+def _G_inverse_step(x, gamma, zeta, lam=1.0):
+    """:func:`G_inverse` without its checks (inner loops; the same numbers)."""
     kind = _kind(x, gamma, zeta, lam)
     if kind == "mp":
         x, gamma, zeta = _to_mp(x, gamma, zeta)
@@ -916,10 +927,13 @@ def G_inverse(x, gamma, zeta, *, lam=1.0):
         x, gamma, zeta = _to_mpfr(x, gamma, zeta)
         la = None if lam == 1 else _to_mpfr(lam)[0]
         return _Ginv_scalar(x, gamma, zeta, None, la)
+    la = None if lam == 1 else float(lam)
+    if isinstance(x, float) and isinstance(gamma, float) and isinstance(zeta, float):
+        # one number (a sweep's step): the scalar solver without the arrays
+        return np.float64(_Ginv_scalar(float(x), float(gamma), float(zeta), None, la))
     xb, gb, zb = np.broadcast_arrays(np.asarray(x, float),
                                      np.asarray(gamma, float),
                                      np.asarray(zeta, float))
-    la = None if lam == 1 else float(lam)
     out = np.array([_Ginv_scalar(float(a), float(b), float(c), None, la)
                     for a, b, c in zip(xb.ravel(), gb.ravel(), zb.ravel())])
     return as_result(out.reshape(xb.shape))

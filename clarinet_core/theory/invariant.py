@@ -65,7 +65,7 @@ from clarinet_core.numerics.arith import (MAX_DIGITS, MAX_ORDER, reads_numbers, 
                                           to_mpf)
 from clarinet_core.theory import _series_jit
 from clarinet_core.theory.fixed_point import dG_fixed, gamma_ss, gamma_st
-from clarinet_core.model.raman import G, G_inverse
+from clarinet_core.model.raman import FLOAT64_MAX_INPUT, G, G_inverse, _G_inverse_step, _G_step
 
 __all__ = ["perturbation_terms", "perturbation_taylor", "invariant_curve",
            "invariant_curve_grid", "series_error_estimate", "optimal_truncation",
@@ -741,12 +741,19 @@ def _sweep_orbit(gam, zeta, lam, series_at, n_f, start_f, n_j, n_b, start_b):
     n_j : int
         The junction actually used.
     """
+    # the inputs were checked by the caller: the maps without their checks
+    # (which cost five times the step itself), except that a value leaving
+    # the range of the numbers still stops the backward sweep
+    bound = math.inf if isinstance(zeta, MPFR) else FLOAT64_MAX_INPUT
+
     def fwd(x, n):
-        v = G(x, gam[n], zeta, lam=lam)
+        v = _G_step(x, gam[n], zeta, lam)
         return float(v) if isinstance(v, (float, np.floating)) else v
 
     def back(x, n):
-        v = G_inverse(x, gam[n], zeta, lam=lam)
+        if not abs(x) <= bound:
+            raise ValueError(f"x = {x} is outside the valid range [-{bound}, {bound}]")
+        v = _G_inverse_step(x, gam[n], zeta, lam)
         return float(v) if isinstance(v, (float, np.floating)) else v
 
     vals = [None] * (n_b + 1)

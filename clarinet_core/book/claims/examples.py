@@ -8,7 +8,8 @@ import numpy as np
 from clarinet_core.experiments import cases as X
 from clarinet_core.theory.envelope import W_MACRO
 from clarinet_core.theory.fixed_point import dG_fixed, gamma_ss
-from clarinet_core.theory.recipe import observed_threshold, threshold_iteration
+from clarinet_core.theory.onset import envelope_level
+from clarinet_core.theory.recipe import observed_onset
 from clarinet_core.book.claims._registry import _row, _verdict, claim
 
 __all__ = ["claim_n_lin_sim06", "claim_n_lin_usually_lt5", "claim_branch_sim06", "claim_branch_sim09", "claim_sim09_valid_range", "claim_sim09_actual_envelope", "claim_sim06_advance", "claim_transient_independent"]
@@ -154,8 +155,8 @@ def claim_sim06_advance():
     r = X.sim06()
     p = r["pred"]
     M = p.M
-    n_o, _ = observed_threshold(r["gamma"], r["x"], 0.5, W_MACRO)
-    n_p = threshold_iteration(np.exp(p.log_w), W_MACRO, start=M + 1)
+    n_o, _ = observed_onset(r["gamma"], r["x"], 0.5).as_tuple()
+    n_p = envelope_level(np.exp(p.log_w), W_MACRO, start=M + 1).as_tuple()[0]
     rate = math.log(abs(float(dG_fixed(r["params"]["gamma_M"], r["params"]["zeta"]))))
     log_ratio = float(p.log_w[M] - math.log(r["w_accurate"][M]))
     advance = log_ratio / rate

@@ -29,12 +29,12 @@ from clarinet_core.model.simulation import iterate_constant, simulate, simulate_
 from clarinet_core.theory.envelope import W_MACRO, log_w_min
 from clarinet_core.theory.fixed_point import dG_fixed, fixed_point, gamma_st, static_bifurcation
 from clarinet_core.theory.invariant import invariant_curve_grid, perturbation_terms
+from clarinet_core.theory.onset import envelope_level
 from clarinet_core.theory.recipe import (
     actual_envelope,
-    observed_threshold,
+    observed_onset,
     predict_envelope,
     reference_curve,
-    threshold_iteration,
 )
 from clarinet_core.theory.threshold import dynamic_threshold
 
@@ -113,7 +113,7 @@ def dynamic_thresholds(zeta=0.5, eps=1e-3, gamma0=0.0, x0=0.0, digits=(12, 45, 2
     obs, nobs, pred = [], [], []
     for d in digits:
         g, x = ramp_simulation(zeta, eps, gamma0, x0, d)
-        n, g_obs = observed_threshold(g, x, zeta, W_MACRO)
+        n, g_obs = observed_onset(g, x, zeta).as_tuple()
         nobs.append(n)
         obs.append(math.nan if n is None else g_obs)
         pred.append(float(dynamic_threshold(zeta, eps, gamma0, sigma=precision_sigma(d), noise_on="x")))
@@ -223,7 +223,7 @@ def noise_ensemble(zeta=0.5, eps=0.01, gamma0=0.1, x0=0.5, sigma=1e-4, gamma_end
     W = np.abs(X - phi[None, :])
     _, xq = simulate(zeta, eps, gamma0, x0, N)
     xq = np.asarray(xq, float)
-    nq, _ = observed_threshold(g, xq, zeta, W_MACRO)
+    nq, _ = observed_onset(g, xq, zeta).as_tuple()
     return dict(gamma=g, X=np.asarray(X, float), phi=phi, w=W,
                 rms=np.sqrt(np.mean(W ** 2, axis=0)),
                 thresholds=run_thresholds(g, X, zeta), quiet=xq, n_quiet=nq,
@@ -269,8 +269,8 @@ def transient_vs_eps(zeta=0.5, gamma_M=0.5, gamma0=1e-4, x0=0.5, digits=40,
         p = predict_envelope(zeta, e, gamma0, x0, gamma_M, digits=digits, n_after=n_after)
         N = int(p.n[-1])
         g, x = simulate(zeta, e, gamma0, x0, N, gamma_M=gamma_M, digits=digits)
-        n_o, _ = observed_threshold(g, x, zeta, W_MACRO)
-        n_p = threshold_iteration(np.exp(p.log_w), W_MACRO, start=p.M + 1)
+        n_o, _ = observed_onset(g, x, zeta).as_tuple()
+        n_p = envelope_level(np.exp(p.log_w), W_MACRO, start=p.M + 1).as_tuple()[0]
         eps_l.append(e)
         Ms.append(p.M)
         obs.append(np.nan if n_o is None else n_o - p.M)
@@ -321,7 +321,7 @@ def precision_vs_noise(zeta=0.5, eps=1e-3, gamma0=0.0, x0=0.0, levels=(5, 12),
     res = {}
     for d in levels:
         g, x = simulate(zeta, eps, gamma0, x0, n_iter, digits=d)
-        n, g_obs = observed_threshold(g, x, zeta, W_MACRO)
+        n, g_obs = observed_onset(g, x, zeta).as_tuple()
         s = precision_sigma(d)
         pair = []
         for noise_on, sd in (("gamma", seed), ("x", seed + 1)):

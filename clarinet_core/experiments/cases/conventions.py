@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from clarinet_core.numerics.arith import check_array, check_positive, check_zeta
 from clarinet_core.theory.envelope import W_MACRO
-from clarinet_core.theory.recipe import observed_threshold
+from clarinet_core.theory.fixed_point import fixed_point, gamma_st
 
 __all__ = ["precision_sigma", "run_thresholds"]
 
@@ -26,14 +27,39 @@ def run_thresholds(gamma, X, zeta, level=W_MACRO):
     """Observed threshold iteration of each run of an ensemble (NaN if never reached).
 
     The criterion of :func:`clarinet_core.observed_threshold`: first n with
-    γ_n >= γ_st and ``|x_n - x*(γ_n)| > level`` (γ_n: the nominal ramp).
+    γ_n >= γ_st and ``|x_n - x*(γ_n)| > level`` (γ_n: the nominal ramp),
+    applied to every run at once (the same operations on each run as
+    :func:`clarinet_core.theory.recipe.observed_onset`, hence the same n).
+
+    Parameters
+    ----------
+    gamma : array_like
+        The nominal ramp γ_n, length N + 1.
+    X : array_like
+        Iterates, one run per row (n_runs × (N + 1)), or one run.
+    zeta : float
+        Embouchure parameter, in (0, 1).
+    level : float
+        Macroscopic level > 0 (default ``W_MACRO`` = 0.1).
+
+    Returns
+    -------
+    numpy.ndarray of float: the threshold n of each run, NaN where the level
+    is never exceeded.
     """
+    check_zeta(zeta)
+    check_positive("level", level)
+    check_array("gamma", gamma, ndim=1)
+    g = np.array([float(v) for v in gamma])
     X = np.atleast_2d(np.asarray(X, float))
-    out = np.empty(X.shape[0])
-    for k, x in enumerate(X):
-        n, _ = observed_threshold(gamma, x, zeta, level)
-        out[k] = np.nan if n is None else n
-    return out
+    if X.ndim != 2 or X.shape[1] != g.size:
+        raise ValueError(f"X must hold runs of the length of gamma ({g.size}), "
+                         f"got shape {X.shape}")
+    check_array("X", X.ravel())
+    start = int(np.searchsorted(g, gamma_st(zeta)))
+    above = np.abs(X - np.asarray(fixed_point(g, zeta), float))[:, start:] > level
+    reached = above.any(axis=1)
+    return np.where(reached, above.argmax(axis=1) + start, np.nan)
 
 
 def _floats(v):
