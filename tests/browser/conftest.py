@@ -15,7 +15,10 @@
 * ``visit(page, width, script)``: one visit of each page at each reader width
   (``WIDTHS``), shared by every module: each module registers the scripts it
   needs with ``page_script(name, js, arg)``, and the first test that asks for
-  a page loads it once and evaluates every registered script on it.
+  a page loads it once and evaluates every registered script on it (the
+  scripts registered with ``dark=True`` once more after the colour scheme
+  turns dark, at the desktop width); ``visit(page, width, "problems")`` is
+  what the page's events reported (``watch_problems``).
 * ``once_per_run(key, compute)`` (``tests/conftest.py``): ``compute()`` run once
   per test run, also when the tests are spread over pytest-xdist workers: the
   first worker that asks computes and stores the result (JSON) in a directory
@@ -286,12 +289,45 @@ JS_WIDGETS_RENDERED = """() => [...document.querySelectorAll(
 
 #: name -> (JS function, its argument or None), evaluated on every visit
 PAGE_SCRIPTS: dict[str, tuple[str, object]] = {}
+#: the same for the page in dark mode (desktop width only): evaluated after the
+#: reader's operating system turns to a dark colour scheme
+DARK_SCRIPTS: dict[str, tuple[str, object]] = {}
+#: width at which the dark scripts run
+DARK_WIDTH = "desktop1300"
+
+# readyState >= HAVE_METADATA, or failed (media error / no usable <source>)
+JS_AUDIO_READY = """() => [...document.querySelectorAll('audio')].every(
+    a => a.readyState >= 1 || a.error || a.networkState === HTMLMediaElement.NETWORK_NO_SOURCE)"""
+
+# the theme follows the colour scheme, and no CSS transition is still running
+JS_DARK_SETTLED = """() => document.documentElement.dataset.theme === 'dark'
+    && document.getAnimations().length === 0"""
 
 
-def page_script(name: str, js: str, arg=None) -> str:
-    """Register ``js`` to be evaluated on every visit of :func:`visit`."""
-    PAGE_SCRIPTS[name] = (js, arg)
-    return name
+def page_script(name: str, js: str, arg=None, dark: bool = False) -> str:
+    """Register ``js`` to be evaluated on every visit of :func:`visit`
+    (``dark=True``: on the page in dark mode, at :data:`DARK_WIDTH`; its result
+    is read as ``"dark:" + name``)."""
+    (DARK_SCRIPTS if dark else PAGE_SCRIPTS)[name] = (js, arg)
+    return "dark:" + name if dark else name
+
+
+def watch_problems(page, base: str) -> list[str]:
+    """What a reader would not see but a page must not do, collected from the
+    page's events: a request leaving the local server, a console error, an
+    uncaught exception, a failed request, an HTTP error."""
+    problems: list[str] = []
+    local = (base + "/", "blob:", "data:")
+    page.on("request", lambda r: r.url.startswith(local) or problems.append(
+        f"request leaving the local server: {r.url[:150]}"))
+    page.on("console", lambda m: m.type == "error" and problems.append(
+        f"console error: {m.text[:300]} (at {m.location.get('url', '')})"))
+    page.on("pageerror", lambda e: problems.append(f"uncaught exception: {e}"))
+    page.on("requestfailed", lambda r: problems.append(
+        f"failed request: {r.url[:150]} ({r.failure})"))
+    page.on("response", lambda r: r.status >= 400 and problems.append(
+        f"HTTP {r.status}: {r.url[:150]}"))
+    return problems
 
 
 @pytest.fixture(scope="session")
@@ -321,19 +357,37 @@ def visit(visible_scrollbar_browser, book_server, once_per_run):
         ctx = visible_scrollbar_browser.new_context(service_workers="block", **WIDTHS[width])
         try:
             page = ctx.new_page()
+            problems = watch_problems(page, book_server)
             page.goto(f"{book_server}/{page_name}.html", wait_until="load", timeout=WAIT_MS)
             state = page.evaluate(JS_MATHJAX_DONE)
             assert state in ("ok", "no math"), state
             page.wait_for_function(JS_WIDGETS_RENDERED, timeout=WAIT_MS)
             page.evaluate("() => [...document.images].forEach(i => { i.loading = 'eager'; })")
+            page.evaluate("() => document.querySelectorAll('audio').forEach("
+                          "a => { if (a.readyState < 1) a.load(); })")
+            try:
+                page.wait_for_function(JS_AUDIO_READY, timeout=WAIT_MS)
+            except PWTimeout:
+                problems.append(f"timed out after {WAIT_MS // 1000} s waiting for the "
+                                "audio players to load their sound")
             try:
                 page.wait_for_load_state("networkidle", timeout=WAIT_MS)
             except PWTimeout:
-                pass
+                problems.append("timed out waiting for network idle")
             page.wait_for_function("() => [...document.images].every(i => i.complete)",
                                    timeout=WAIT_MS)
-            return {name: page.evaluate(js) if arg is None else page.evaluate(js, arg)
+            seen = {name: page.evaluate(js) if arg is None else page.evaluate(js, arg)
                     for name, (js, arg) in sorted(PAGE_SCRIPTS.items())}
+            if DARK_SCRIPTS and width == DARK_WIDTH:
+                # as a reader whose system turns dark while the page is open
+                # (the theme's "auto" mode follows the media query)
+                page.emulate_media(color_scheme="dark")
+                page.wait_for_function(JS_DARK_SETTLED, timeout=WAIT_MS)
+                seen.update({"dark:" + name: page.evaluate(js) if arg is None
+                             else page.evaluate(js, arg)
+                             for name, (js, arg) in sorted(DARK_SCRIPTS.items())})
+            seen["problems"] = list(problems)
+            return seen
         finally:
             ctx.close()
 
@@ -342,7 +396,8 @@ def visit(visible_scrollbar_browser, book_server, once_per_run):
         if key not in cache:
             # the scripts' names in the key: a run whose workers registered other
             # scripts (they collect the same modules, so they do not) shares nothing
-            scripts = zlib.crc32(",".join(sorted(PAGE_SCRIPTS)).encode())
+            scripts = zlib.crc32(",".join(sorted(PAGE_SCRIPTS) + ["dark:" + n for n in
+                                                  sorted(DARK_SCRIPTS)]).encode())
             cache[key] = once_per_run(f"visit-{page_name}-{width}-{scripts:08x}",
                                       lambda: load(page_name, width))
         return cache[key][script]

@@ -15,8 +15,11 @@ no network at all.  On each page of ``_toc.yml``:
 * audio players load a sound with a duration > 0;
 * internal links resolve (target file served, ``#fragment`` present).
 
-Waits are on conditions (load, MathJax startup promise, widget views
-rendered, images complete, network idle), each with a timeout.
+Each page is the run's shared visit of it at the desktop width
+(``conftest.visit``, one load for every module), and the page's events are
+collected from before its load (``conftest.watch_problems``).  Waits are on
+conditions (load, MathJax startup promise, widget views rendered, images
+complete, audio metadata, network idle), each with a timeout.
 """
 from __future__ import annotations
 
@@ -29,7 +32,7 @@ from html.parser import HTMLParser
 
 import pytest
 
-from conftest import ROOT, toc_pages
+from conftest import ROOT, page_script, toc_pages, watch_problems
 
 pytestmark = pytest.mark.browser
 
@@ -104,12 +107,6 @@ def _fetch(url: str) -> tuple[int, set[str] | None]:
 # ---------------------------------------------------------------------------
 # JavaScript run in the page
 # ---------------------------------------------------------------------------
-JS_WIDGETS_RENDERED = """() => {
-  const views = [...document.querySelectorAll(
-      'script[type="application/vnd.jupyter.widget-view+json"]')];
-  return views.every(s => s.parentElement.querySelector('.jupyter-widgets'));
-}"""
-
 JS_MATHJAX_DONE = """async () => {
   if (!document.querySelector('.math') && !window.MathJax) return 'no math';
   const t0 = Date.now();
@@ -123,11 +120,6 @@ JS_MATHJAX_DONE = """async () => {
   return 'ok';
 }"""
 
-JS_IMAGES_COMPLETE = """() => [...document.images].every(i => i.complete)"""
-
-# readyState >= HAVE_METADATA, or failed (media error / no usable <source>)
-JS_AUDIO_READY = """() => [...document.querySelectorAll('audio')].every(
-    a => a.readyState >= 1 || a.error || a.networkState === HTMLMediaElement.NETWORK_NO_SOURCE)"""
 
 JS_INSPECT = r"""() => {
   const main = document.querySelector('main') || document.body;
@@ -175,6 +167,11 @@ JS_INSPECT = r"""() => {
   };
 }"""
 
+#: reader width of the inspection (one of ``conftest.WIDTHS``)
+INSPECT_WIDTH = "desktop1300"
+page_script("inspect", JS_INSPECT)
+page_script("ids", "() => [...document.querySelectorAll('[id]')].map(e => e.id)")
+
 
 # ---------------------------------------------------------------------------
 # page visit (one chromium context per page)
@@ -183,49 +180,10 @@ def _visit(browser, base: str, path: str):
     """Open ``base/path`` offline; return (page, context, problems list)."""
     context = browser.new_context(viewport={"width": 1280, "height": 900},
                                   service_workers="block")
-    problems: list[str] = []
     page = context.new_page()
-    local = (base + "/", "blob:", "data:")
-    page.on("request", lambda r: r.url.startswith(local) or problems.append(
-        f"request leaving the local server: {r.url[:150]}"))
-    page.on("console", lambda m: m.type == "error" and problems.append(
-        f"console error: {m.text[:300]} (at {m.location.get('url', '')})"))
-    page.on("pageerror", lambda e: problems.append(f"uncaught exception: {e}"))
-    page.on("requestfailed", lambda r: problems.append(
-        f"failed request: {r.url[:150]} ({r.failure})"))
-    page.on("response", lambda r: r.status >= 400 and problems.append(
-        f"HTTP {r.status}: {r.url[:150]}"))
+    problems = watch_problems(page, base)
     page.goto(f"{base}/{path}", wait_until="load", timeout=WAIT_MS)
     return page, context, problems
-
-
-def _settle(page, problems: list[str]) -> None:
-    """Wait for MathJax, widget views, images and audio metadata (conditions).
-
-    A wait that times out is reported as a problem; the checks still run.
-    """
-    from playwright.sync_api import TimeoutError as PWTimeout
-
-    def wait(what, js):
-        try:
-            page.wait_for_function(js, timeout=WAIT_MS)
-        except PWTimeout:
-            problems.append(f"timed out after {WAIT_MS // 1000} s waiting for {what}")
-
-    state = page.evaluate(JS_MATHJAX_DONE)
-    if state not in ("ok", "no math"):
-        problems.append(state)
-    wait("the widget views to render", JS_WIDGETS_RENDERED)
-    # lazy images below the fold are loaded now rather than on scrolling
-    page.evaluate("() => [...document.images].forEach(i => { i.loading = 'eager'; })")
-    wait("the images to load", JS_IMAGES_COMPLETE)
-    page.evaluate("() => document.querySelectorAll('audio').forEach("
-                  "a => { if (a.readyState < 1) a.load(); })")
-    wait("the audio players to load their sound", JS_AUDIO_READY)
-    try:
-        page.wait_for_load_state("networkidle", timeout=WAIT_MS)
-    except PWTimeout:
-        problems.append("timed out waiting for network idle")
 
 
 def _check_links(info: dict, base: str, problems: list[str], live_ids) -> None:
@@ -246,11 +204,16 @@ def _check_links(info: dict, base: str, problems: list[str], live_ids) -> None:
 
 
 @pytest.fixture(scope="session")
-def live_ids(browser):
-    """Ids of a page after its scripts ran (MathJax equation anchors...)."""
+def live_ids(browser, visit, book_server):
+    """Ids of a page after its scripts ran (MathJax equation anchors...): a page
+    of the book as its shared visit saw it, any other page loaded here."""
     cache: dict[str, set[str]] = {}
 
     def ids(url: str) -> set[str]:
+        split = urllib.parse.urlsplit(url)
+        name = split.path.lstrip("/").removesuffix(".html")
+        if url.startswith(book_server + "/") and not split.query and name in PAGES:
+            return set(visit(name, INSPECT_WIDTH, "ids"))
         if url not in cache:
             ctx = browser.new_context(service_workers="block")
             try:
@@ -291,14 +254,13 @@ def test_landing_redirects_to_root_page(browser, book_server):
 
 
 @pytest.mark.parametrize("page_name", PAGES)
-def test_page(browser, book_server, live_ids, page_name):
+def test_page(visit, book_server, live_ids, page_name):
+    # the page as the shared visit of the run left it (settled: MathJax, widget
+    # views, every image, the audio players' sound, network idle), with what
+    # its events reported on the way
     expect = _source_expectations(page_name)
-    page, context, problems = _visit(browser, book_server, f"{page_name}.html")
-    try:
-        _settle(page, problems)
-        info = page.evaluate(JS_INSPECT)
-    finally:
-        context.close()
+    problems = list(visit(page_name, INSPECT_WIDTH, "problems"))
+    info = visit(page_name, INSPECT_WIDTH, "inspect")
 
     # images
     for img in info["imgs"]:

@@ -36,7 +36,7 @@ import re
 
 import pytest
 
-from conftest import JS_WIDGETS_RENDERED, WAIT_MS, WIDTHS, page_script
+from conftest import DARK_WIDTH, WAIT_MS, WIDTHS, page_script
 from test_reading import ARTICLE_LABELS, PAGES
 
 from clarinet_core.book import article
@@ -265,28 +265,21 @@ def test_no_stray_boolean_output(edition, page_name, width):
 # colours do not depend on the width: the contrast is read at the desktop width
 # only; the light scheme (chromium's default) on the shared visit, the dark one
 # on a load of its own
-page_script("contrast", "() => ({theme: document.documentElement.dataset.theme, "
-            f"caps: ({JS_CAPTION_CONTRAST})()}})")
+_CONTRAST = ("() => ({theme: document.documentElement.dataset.theme, "
+             f"caps: ({JS_CAPTION_CONTRAST})()}})")
+CONTRAST = {"light": page_script("contrast", _CONTRAST),
+            "dark": page_script("contrast", _CONTRAST, dark=True)}
 
-CONTRAST_CASES = [pytest.param(p, "desktop1300", id=f"{p}-desktop1300") for p in PAGES]
+CONTRAST_CASES = [pytest.param(p, DARK_WIDTH, id=f"{p}-{DARK_WIDTH}") for p in PAGES]
 
 
 @pytest.mark.parametrize("mode", ["light", "dark"])
 @pytest.mark.parametrize("page_name,width", CONTRAST_CASES)
-def test_caption_contrast(browser, book_server, visit, page_name, width, mode):
-    if mode == "light":
-        seen = visit(page_name, width, "contrast")
-        theme, caps = seen["theme"], seen["caps"]
-    else:
-        ctx = browser.new_context(service_workers="block", color_scheme=mode, **WIDTHS[width])
-        try:
-            page = ctx.new_page()
-            page.goto(f"{book_server}/{page_name}.html", wait_until="load", timeout=WAIT_MS)
-            page.wait_for_function(JS_WIDGETS_RENDERED, timeout=WAIT_MS)
-            theme = page.evaluate("() => document.documentElement.dataset.theme")
-            caps = page.evaluate(JS_CAPTION_CONTRAST)
-        finally:
-            ctx.close()
+def test_caption_contrast(visit, page_name, width, mode):
+    # dark: the same visit once the reader's system has turned dark
+    # (test_follows_os_dark_preference loads a page dark from the start)
+    seen = visit(page_name, width, CONTRAST[mode])
+    theme, caps = seen["theme"], seen["caps"]
     assert theme == mode
     bad = [f"{c['what']!r}: contrast {c['ratio']:.2f}:1, weight {c['weight']} ({c['color']})"
            for c in caps if c["ratio"] < 4.5 or c["weight"] < 400]
