@@ -39,8 +39,9 @@ from clarinet_core.numerics.arith import (reads_numbers, MPFR, as_result as _as_
                                           check_range, check_zeta, is_hp, is_lossless,
                                           is_mp, log_abs, param_mpf, param_mpfr,
                                           param_reader, sqrt_of)
-from clarinet_core.model.raman import (F, G, _G_array, _G_scalar, _solve_open,
-                                      _solve_open_float64, sqrt_gamma_ss)
+from clarinet_core.model import _map_jit
+from clarinet_core.model.raman import (F, G, _G_array, _solve_open, _solve_open_float64,
+                                      sqrt_gamma_ss)
 
 __all__ = ["GAMMA_ST", "beta", "lam_min", "check_loss", "gamma_st", "sqrt_gamma_st",
            "gamma_st_small_loss", "gamma_ss", "gamma_extinction", "gamma_beating",
@@ -749,18 +750,13 @@ def static_bifurcation(gamma, zeta, n_transient=2000, n_keep=16, x0=None, *,
         g = np.atleast_1d(np.asarray(gamma, float))
         check_range("gamma", g, 0.0, 10.0)
         z, la = float(zeta), float(lam)
-        lam_arg = None if la == 1 else la
-        out = np.empty((g.size, n_keep))
         x = (float(fixed_point(min(g[0], 1.0), z, lam=la)) + 1e-3 if x0 is None
              else float(x0))
-        for i, gi in enumerate(g):
-            x = x + 1e-3
-            for _ in range(n_transient):
-                x = _G_scalar(x, float(gi), z, None, lam_arg)[0]
-            for k in range(n_keep):
-                x = _G_scalar(x, float(gi), z, None, lam_arg)[0]
-                out[i, k] = x
-        return out
+        # the sweep is sequential (each γ starts where the previous one ended):
+        # the float64 map compiled, the same numbers bit for bit as the Python
+        # scalar map with λ = 1 given as None (NaN there)
+        return _map_jit._continuation(g.ravel(), z, math.nan if la == 1 else la, x,
+                                      int(n_transient), int(n_keep))
     g = np.atleast_1d(_gamma_arr(gamma))
     x = ((np.asarray(fixed_point(g, zeta, lam=lam)) + 1e-3) if x0 is None
          else np.full_like(g, x0))
