@@ -531,6 +531,15 @@ def _new_value_step(lf, kwargs):
     if step is None or lf.cached(**step):
         return None
     old = os.environ.get(CACHE_ENV)
+    # what the explorer shows at once when the data is slow: the nearest
+    # picture computed so far, drawn anew here (in the explorer it is often the
+    # one shown already, and then not drawn at all)
+    near = lf.nearest(step)
+    at_once = None
+    if near is not None:
+        t = _clocks()
+        lf.png(**near)
+        at_once = _since(t)
     with tempfile.TemporaryDirectory(prefix="bench-new-value-") as tmp:
         os.environ[CACHE_ENV] = tmp
         try:
@@ -538,7 +547,7 @@ def _new_value_step(lf, kwargs):
             lf.png(**step)
             took = _since(t)
             parts = lf.timings
-            return took, (parts["png"], parts.get("png_cpu", math.nan))
+            return took, (parts["png"], parts.get("png_cpu", math.nan)), at_once
         except (ValueError, TypeError):
             return None
         finally:
@@ -607,7 +616,7 @@ def bench_sliders(only=None):
                 f"first {first[0] * 1e3:.0f} ms; target warm <= {target * 1e3:.0f} ms, "
                 f"first <= 2x warm: {'OK' if ok else 'SLOW'}")
             new = _new_value_step(lf, kwargs)
-            new, new_image = new if new else (None, None)
+            new, new_image, at_once = new if new else (None, None, None)
             step = None
             back = _one_step(kwargs, -1)
             if back is not None:
@@ -637,7 +646,7 @@ def bench_sliders(only=None):
                      f"{_ok(new, target)}" if new else "")
                   + f"; image {_ms(image)} ms, target <= {IMAGE_TARGET * 1e3:.0f} ms: "
                   f"{_ok(image, IMAGE_TARGET)} (before: {_ms(before)} ms)", flush=True)
-            table.append((name, kind, warm[:2], step, new, image, new_image, before))
+            table.append((name, kind, warm[:2], step, new, at_once, image, new_image, before))
     _slider_table(table)
     print(f"    (load average {os.getloadavg()[0]:.1f} at the end)")
 
@@ -646,17 +655,26 @@ def _slider_table(table):
     """The explorer columns side by side: warm (cached), step after the prefetch,
     step to a new value, image pipeline, each ``wall (CPU)`` ms with its target."""
     print()
-    print(f"  {'explorer':<52s}{'warm':>11s}{'step':>11s}{'new value':>11s}  {'target':<9s}"
-          f"{'image':>9s}  {'target':<9s}{'image new':>11s}{'image before':>14s}")
-    for name, kind, warm, step, new, image, new_image, before in table:
+    print(f"  {'explorer':<52s}{'warm':>11s}{'step':>11s}{'new value':>11s}{'at once':>11s}"
+          f"  {'target':<9s}{'image':>9s}  {'target':<9s}{'image new':>11s}{'image before':>14s}")
+    for name, kind, warm, step, new, at_once, image, new_image, before in table:
         target = SLIDER_TARGETS[kind]
-        cells = [_ms(v) if v else "-" for v in (warm, step, new)]
-        verdict = "OK" if all(v is None or v[1] <= target for v in (warm, step, new)) else "SLOW"
-        print(f"  {name[:51] + ' ' + kind[0]:<52s}{cells[0]:>11s}{cells[1]:>11s}{cells[2]:>11s}  "
+        cells = [_ms(v) if v else "-" for v in (warm, step, new, at_once)]
+        # a step to a new value answers at once with the nearest picture when
+        # the explorer refines it in the background: that time is the one judged
+        answer = at_once if at_once is not None else new
+        verdict = ("OK" if all(v is None or v[1] <= target for v in (warm, step, answer))
+                   else "SLOW")
+        print(f"  {name[:51] + ' ' + kind[0]:<52s}{cells[0]:>11s}{cells[1]:>11s}{cells[2]:>11s}"
+              f"{cells[3]:>11s}  "
               f"{'<=' + str(round(target * 1e3)):<5s}{verdict:<4s}{_ms(image):>9s}  "
               f"{'<=20':<5s}{_ok(image, IMAGE_TARGET):<4s}"
               f"{_ms(new_image) if new_image else '-':>11s}{_ms(before):>14s}", flush=True)
-    print("  (ms, wall-clock (CPU); a = analytic, s = simulation; targets judged on CPU; image:\n"
+    print("  (new value: the exact picture of a value never computed, from the background\n"
+          "   thread; at once: the nearest picture computed so far, which the explorer shows\n"
+          "   meanwhile (drawn anew here; in the explorer it is most often the picture shown\n"
+          "   already); the verdict judges warm, step and at once)\n"
+          "  (ms, wall-clock (CPU); a = analytic, s = simulation; targets judged on CPU; image:\n"
           "   the warm update's rendering + PNG; image new: that of the new value's step (its\n"
           "   axes may have moved: background drawn anew); image before: full Agg draw + Pillow\n"
           "   on the same figure)")

@@ -105,3 +105,32 @@ def test_a_slider_move_computes_the_next_steps_in_the_background():
         time.sleep(0.01)
     # moved up: 7 is computed next; 5 was kept, so it is not computed again
     assert _CALLS[:3] == [5, 6, 7]
+
+
+def test_a_step_to_a_new_value_shows_the_nearest_picture_then_the_exact_one():
+    # a step to a value never computed leaves the kernel at once (status
+    # "computing", the picture shown stays), and the exact picture arrives
+    # from the background thread (status "updated in")
+    import threading
+    import time
+    import ipywidgets as widgets
+    from clarinet_core.book.figures import make_figure
+
+    gate = threading.Event()
+
+    def slow(a=5):
+        if a != 5:
+            gate.wait(10)
+        return {"a": a}
+
+    s = widgets.IntSlider(value=5, min=0, max=10, step=1)
+    box = ex.explorer(make_figure(slow, _plot_a, "toy"), {"a": s})
+    image, status = box.children[2], box.children[3]
+    first = image.value
+    s.value = 6                                         # returns while a = 6 is computed
+    assert "computing the picture" in status.value and image.value == first
+    gate.set()
+    deadline = time.monotonic() + 10
+    while "updated in" not in status.value and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert "updated in" in status.value and image.value != first

@@ -615,3 +615,68 @@ def test_a_float_from_the_browser_finds_the_value_computed_here():
     lf = live.LiveFigure(make_figure(_count_data, _plot_n, "toy"))
     lf.prefetch([{"a": float(f"{10 ** -1.5:.12g}")}]).join()
     assert lf.cached(a=math.pow(10, -1.5))
+
+
+def test_the_nearest_kept_set_is_the_closest_in_log_distance():
+    # kept a = 0.1, 0.2, 0.4; 0.25 is nearest to 0.2 (|ln 0.25/0.2| = 0.22
+    # against |ln 0.4/0.25| = 0.47); another n is not comparable at all
+    from clarinet_core.book.figures import make_figure
+
+    lf = live.LiveFigure(make_figure(_count_data, _plot_n, "toy"))
+    for a in (0.1, 0.2, 0.4):
+        lf.data(a=a)
+    assert lf.nearest({"a": 0.25, "n": 1}) is None       # keywords differ from those kept
+    assert lf.nearest({"a": 0.25}) == {"a": 0.2}
+    # a coordinate in slider steps: on a linear slider 0.25 is nearest to 0.2 too,
+    # and 0.33 to 0.4 (0.07 against 0.13)
+    assert lf.nearest({"a": 0.33}, lambda k, v: v / 0.01) == {"a": 0.4}
+
+
+def test_a_refinement_passes_on_its_picture_unless_superseded():
+    import threading
+    from clarinet_core.book.figures import make_figure
+
+    lf = live.LiveFigure(make_figure(_count_data, _plot_n, "toy"))
+    lf.png(a=0.1)
+    got = []
+    lf.refine({"a": 0.3}, lambda png, exc: got.append((png, exc))).join()
+    assert got and got[0][1] is None and got[0][0][:8] == b"\x89PNG\r\n\x1a\n"
+    assert lf.cached(a=0.3)
+    # superseded: computed and kept, not passed on
+    gate = threading.Event()
+
+    def slow(a=0.5, n=1):
+        gate.wait(10)
+        return {"a": a, "n": n}
+
+    lf2 = live.LiveFigure(make_figure(slow, _plot_n, "toy"))
+    late = []
+    t = lf2.refine({"a": 0.2}, lambda png, exc: late.append(png))
+    lf2.cancel()
+    gate.set()
+    t.join()
+    assert late == [] and lf2.cached(a=0.2)
+
+
+def test_a_kept_set_is_read_while_another_is_computed():
+    import threading
+    from clarinet_core.book.figures import make_figure
+
+    gate = threading.Event()
+
+    def slow_above(a=0.5, n=1):
+        if a > 0.5:
+            gate.wait(10)
+        return {"a": a, "n": n}
+
+    lf = live.LiveFigure(make_figure(slow_above, _plot_n, "toy"))
+    lf.png(a=0.1)
+    t = lf.refine({"a": 0.9}, lambda png, exc: None)
+    try:
+        # the computation of a = 0.9 holds the computing lock; the kept
+        # a = 0.1 is drawn all the same (before, this waited for it)
+        assert lf.png(a=0.1)[:4] == b"\x89PNG"
+        assert t.is_alive()
+    finally:
+        gate.set()
+        t.join()

@@ -109,30 +109,70 @@ def explorer(fig_func, sliders, fixed=None, dpi=None, extra=None, vary=None, cap
     # into the kept figure (clarinet_core.book.live.LiveFigure)
     figure = live.LiveFigure(fig_func, dpi=images.LIVE_DPI if dpi is None else dpi)
     extras = {}
+    shown = {"kw": None}                  # the parameters of the picture shown
 
     keyword_of = {id(s): k for k, s in sliders.items()}
 
+    def coordinate(k, v):
+        return live._slider_coordinate(sliders[k], v) if k in sliders else v
+
+    def show(png, t0):
+        # the status first: a picture that has arrived is never described by
+        # the line of the picture before it
+        t = figure.timings
+        status.value = (f"<small class='cc-mode'>live: updated in "
+                        f"{1000 * (time.perf_counter() - t0):.0f} ms (data "
+                        f"{1000 * t['data']:.0f} ms, drawing {1000 * t['plot']:.0f} ms, "
+                        f"PNG {1000 * t['png']:.0f} ms)</small>")
+        image.value = png
+        image.width = str(images.css_width(png, figure.dpi))
+
+    def failed(exc):
+        import html
+        status.value = (f"<b style='color:#b00'>{html.escape(type(exc).__name__)}: "
+                        f"{html.escape(str(exc))}</b>")
+
     def update(change=None):
         values = {k: s.value for k, s in sliders.items()}
+        kw = {**fixed, **values}
+        # once the reader moves a slider, the next step of every slider: its
+        # data computed while the reader looks (not while the notebook runs)
+        moved = None if change is None else (keyword_of.get(id(change["owner"])),
+                                             change["old"])
         try:
             t0 = time.perf_counter()
-            png = figure.png(**fixed, **values)
-            # once the reader moves a slider, the next step of every slider: its
-            # data computed while the reader looks (not while the notebook runs)
-            if change is not None:
-                moved = (keyword_of.get(id(change["owner"])), change["old"])
-                figure.prefetch(live.neighbours(sliders, {**fixed, **values}, moved))
-            image.value = png
-            image.width = str(images.css_width(png, figure.dpi))
-            t = figure.timings
-            status.value = (f"<small class='cc-mode'>live: updated in "
-                            f"{1000 * (time.perf_counter() - t0):.0f} ms (data "
-                            f"{1000 * t['data']:.0f} ms, drawing {1000 * t['plot']:.0f} ms, "
-                            f"PNG {1000 * t['png']:.0f} ms)</small>")
+            if moved is not None and hasattr(fig_func, "data") and not figure.cached(**kw):
+                # a value never computed: the nearest picture computed so far at
+                # once, the exact one from a background thread when its physics
+                # is done (the kernel stays free, and a further move supersedes
+                # this one)
+                near = figure.nearest(kw, coordinate)
+                if near is not None and near != shown["kw"]:
+                    show(figure.png(**near), t0)
+                    shown["kw"] = near
+                status.value = ("<small class='cc-mode'>live: computing the picture for "
+                                + ", ".join(f"{live._symbol(k, sliders[k])} = {live._label(v)}"
+                                            for k, v in values.items())
+                                + "; the nearest one computed is shown</small>")
+
+                def done(png, exc, kw=kw):
+                    if exc is not None:
+                        failed(exc)
+                        return
+                    show(png, t0)
+                    shown["kw"] = kw
+                    figure.prefetch(live.neighbours(sliders, kw, moved))
+
+                figure.refine(kw, done)
+            else:
+                figure.cancel()            # a refinement under way is not shown now
+                png = figure.png(**kw)
+                if moved is not None:
+                    figure.prefetch(live.neighbours(sliders, kw, moved))
+                show(png, t0)
+                shown["kw"] = kw
         except Exception as exc:           # out-of-domain combination, or any failure
-            import html
-            status.value = (f"<b style='color:#b00'>{html.escape(type(exc).__name__)}: "
-                            f"{html.escape(str(exc))}</b>")
+            failed(exc)
         if extra is not None:
             below.clear_output(wait=True)
             with below:

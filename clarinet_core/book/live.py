@@ -359,6 +359,18 @@ def _slider_steps(slider):
     return [float(f"{y:.12g}") for y in out]
 
 
+def _slider_coordinate(slider, value):
+    """Where ``value`` sits on ``slider``, in slider steps (the index of an
+    option; the exponent over the step of a logarithmic slider)."""
+    if hasattr(slider, "_options_values"):
+        opts = list(slider._options_values)
+        return float(opts.index(value)) if value in opts else math.inf
+    step = getattr(slider, "step", None) or 1
+    if type(slider).__name__ == "FloatLogSlider":
+        return math.log(value, slider.base) / step if value > 0 else math.inf
+    return value / step
+
+
 def neighbours(sliders, values, moved=None):
     """Parameter sets one slider step away from ``values`` (``{keyword: value}``,
     the explorer's current values with its fixed ones), for
@@ -805,6 +817,12 @@ class LiveFigure:
     one is drawn.  A plain figure function (no ``.data``/``.plot``) is drawn
     anew each time.
 
+    For slow physics, :meth:`nearest` finds the kept parameter set closest to
+    a new one (its picture can be shown at once) and :meth:`refine` computes
+    the new picture in a background thread; the drawings are made one at a
+    time, and a kept data set is read even while another is being computed.
+    ``last_compute``: seconds of the last data set that had to be computed.
+
     ``timings`` (seconds of the last :meth:`png`): ``data``, ``plot`` (the
     figure function's drawing calls), ``png`` = ``render`` (Agg) + ``encode``
     (PNG), wall-clock, each also as CPU seconds of the calling thread
@@ -823,8 +841,16 @@ class LiveFigure:
         # one computation at a time (the reader's or the prefetch's): the
         # physics and its caches are never run concurrently by an explorer
         self._computing = threading.Lock()
+        self._kept = threading.Lock()     # the kept data sets themselves
+        # one drawing at a time (the reader's nearest picture, a refinement)
+        self._drawing = threading.RLock()
         self._generation = 0
+        self._wanted = 0
         self.prefetched = {}
+        # the parameters of each kept data set, and the seconds the last data
+        # set that was not kept took to compute
+        self._kws = {}
+        self.last_compute = 0.0
 
     @staticmethod
     def _key(kw):
@@ -836,20 +862,91 @@ class LiveFigure:
 
     def cached(self, **kw):
         """Whether the data for ``kw`` is kept (a slider move there only redraws)."""
-        return self._key(kw) in self._data
+        with self._kept:
+            return self._key(kw) in self._data
 
     def data(self, **kw):
         """``fig_func.data(**kw)``, from the cache when these parameters were seen."""
         key = self._key(kw)
-        with self._computing:
+        # a kept set is read at once, even while another one is being computed
+        with self._kept:
             if key in self._data:
                 self._data.move_to_end(key)
                 return self._data[key]
+        with self._computing:
+            with self._kept:              # computed meanwhile by another thread
+                if key in self._data:
+                    return self._data[key]
+            t0 = time.perf_counter()
             d = self.fig_func.data(**kw)
-            self._data[key] = d
-            while len(self._data) > self.cache_size:
-                self._data.popitem(last=False)
+            self.last_compute = time.perf_counter() - t0
+            with self._kept:
+                self._data[key] = d
+                self._kws[key] = dict(kw)
+                while len(self._data) > self.cache_size:
+                    self._kws.pop(self._data.popitem(last=False)[0], None)
             return d
+
+    def nearest(self, kw, coordinate=None):
+        """The kept parameter set nearest to ``kw``: the same keywords, the same
+        non-numeric values, the least sum of distances over the numeric ones
+        (``coordinate(keyword, value)``: the value's position on its slider, in
+        steps; by default the logarithm of a positive value, else the value).
+        None when nothing comparable is kept."""
+        if coordinate is None:
+            def coordinate(_, v):
+                return math.log(v) if v > 0 else v
+
+        def distance(other):
+            if other.keys() != kw.keys():
+                return math.inf
+            d = 0.0
+            for k, v in kw.items():
+                w = other[k]
+                if w == v:
+                    continue
+                if isinstance(v, bool) or not isinstance(v, int | float) \
+                        or isinstance(w, bool) or not isinstance(w, int | float):
+                    return math.inf
+                d += abs(coordinate(k, v) - coordinate(k, w))
+            return d
+
+        with self._kept:
+            kept = list(self._kws.values())
+        best = min(kept, key=distance, default=None)
+        return None if best is None or distance(best) == math.inf else dict(best)
+
+    def refine(self, kw, done):
+        """Compute the picture for ``kw`` in a background thread, then call
+        ``done(png, None)`` (or ``done(None, exception)``) from that thread;
+        the reader's picture meanwhile stays the nearest one computed.  A later
+        call supersedes this one: its picture is computed (and kept) but not
+        passed on.  Returns the thread."""
+        self._wanted += 1
+        wanted = self._wanted
+        self._generation += 1            # a running prefetch stops before its next set
+
+        def run():
+            try:
+                self.data(**kw)
+                if self._wanted != wanted:
+                    return
+                png = self.png(**kw)
+            except Exception as exc:     # out of the domain: shown on the status line
+                if self._wanted == wanted:
+                    done(None, exc)
+                return
+            if self._wanted == wanted:
+                done(png, None)
+
+        thread = threading.Thread(target=run, name="explorer-refine", daemon=True)
+        thread.start()
+        return thread
+
+    def cancel(self):
+        """Supersede the refinement under way (:meth:`refine`): its picture is
+        not passed on (the reader has moved on to another value)."""
+        self._wanted += 1
 
     def prefetch(self, kws):
         """Compute in a background thread the data of the parameter sets ``kws``
@@ -908,6 +1005,10 @@ class LiveFigure:
 
     def png(self, **kw):
         """PNG bytes of the figure for the keyword arguments ``kw``."""
+        with self._drawing:
+            return self._png(kw)
+
+    def _png(self, kw):
         clock = (time.perf_counter, time.thread_time)      # wall; CPU of this thread
         t0 = [c() for c in clock]
         if not (hasattr(self.fig_func, "data") and hasattr(self.fig_func, "plot")):

@@ -357,6 +357,12 @@ def _run_all_and_move_a_slider(browser, lab, notebook, tmp_path):
               [img.element_handle(), before["src"]], timeout=UPDATE_MS)
         _wait(page, "the kernel to be idle after the update", JS_KERNEL_IDLE, KERNEL_STATUS,
               timeout=UPDATE_MS)
+        # a value never computed: the exact picture comes from a background
+        # thread, after the nearest one; its status line ends the update
+        status_el = explorer.locator(".cc-status").first.element_handle()
+        _wait(page, "the status line to report the update",
+              "(e) => /updated in \\d+ ms|Error/.test(e.textContent)", status_el,
+              timeout=UPDATE_MS)
         after = img.evaluate(JS_IMAGE_BYTES)
         t_update = time.monotonic() - t0 - t_open - t_run
 
