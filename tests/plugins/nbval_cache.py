@@ -35,18 +35,19 @@ ENV_VAR = "CLARINET_NBVAL_CACHE"
 
 #: chapters run first and last when the chapters are spread over pytest-xdist
 #: workers (``--dist loadfile``): chapter 15 runs every openwind simulation (about
-#: 4 minutes, the longest chapter by far), so that it starts at once on one worker
-#: while the other goes through the rest; chapter 18's ledger reads those
-#: simulations from the disk cache, so it comes last (run before they are stored,
-#: it computes them a second time)
-FIRST = ("15_real_simulator.ipynb",)
+#: 4 minutes, the longest chapter by far), so that it starts at once on one worker,
+#: and chapter 14 sweeps the threshold atlas (about a minute) at once on the
+#: other; chapter 18's ledger reads both from the disk cache, so it comes last
+#: (run while they are being computed, it computes them a second time: 90 s
+#: instead of 10 for its cell of the rows beyond the article)
+FIRST = ("15_real_simulator.ipynb", "14_threshold_atlas.ipynb")
 LAST = ("18_reproduction.ipynb",)
 
 
 def pytest_collection_modifyitems(config, items):
     def rank(item):
         name = item.path.name
-        return 0 if name in FIRST else 2 if name in LAST else 1
+        return (0, FIRST.index(name)) if name in FIRST else (2, 0) if name in LAST else (1, 0)
 
     items.sort(key=rank)   # stable: the cells of a notebook keep their order
 
