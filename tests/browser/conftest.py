@@ -323,8 +323,13 @@ def watch_problems(page, base: str) -> list[str]:
     page.on("console", lambda m: m.type == "error" and problems.append(
         f"console error: {m.text[:300]} (at {m.location.get('url', '')})"))
     page.on("pageerror", lambda e: problems.append(f"uncaught exception: {e}"))
-    page.on("requestfailed", lambda r: problems.append(
-        f"failed request: {r.url[:150]} ({r.failure})"))
+    # a sound's request that chromium aborts itself (a media element stops
+    # fetching once it has what it needs, or starts again on load()) is no
+    # failure of the book: a missing file answers 404 (below), and a sound that
+    # never loads fails the audio checks
+    page.on("requestfailed", lambda r: (r.resource_type == "media"
+                                        and r.failure == "net::ERR_ABORTED")
+            or problems.append(f"failed request: {r.url[:150]} ({r.failure})"))
     page.on("response", lambda r: r.status >= 400 and problems.append(
         f"HTTP {r.status}: {r.url[:150]}"))
     return problems
@@ -378,6 +383,7 @@ def visit(visible_scrollbar_browser, book_server, once_per_run):
                                    timeout=WAIT_MS)
             seen = {name: page.evaluate(js) if arg is None else page.evaluate(js, arg)
                     for name, (js, arg) in sorted(PAGE_SCRIPTS.items())}
+            seen["problems"] = list(problems)          # of the page's load
             if DARK_SCRIPTS and width == DARK_WIDTH:
                 # as a reader whose system turns dark while the page is open
                 # (the theme's "auto" mode follows the media query)
@@ -386,7 +392,6 @@ def visit(visible_scrollbar_browser, book_server, once_per_run):
                 seen.update({"dark:" + name: page.evaluate(js) if arg is None
                              else page.evaluate(js, arg)
                              for name, (js, arg) in sorted(DARK_SCRIPTS.items())})
-            seen["problems"] = list(problems)
             return seen
         finally:
             ctx.close()

@@ -2,14 +2,17 @@
 
 One JupyterLab server per test worker on 127.0.0.1 (free port, token set here, temporary
 config/settings/workspaces/runtime/data directories, a copy of ``book/`` as
-root so nothing in the repository is written) serves the tests.  For each
-chosen chapter: open the notebook, wait until the status bar shows the
-kernel idle, Run > Run All Cells, wait until every code cell has run and the
+root so nothing in the repository is written) serves the tests, and one
+chromium page per worker holds JupyterLab from chapter to chapter (loaded
+once; loaded anew after a failure).  For each chosen chapter: open the
+notebook in it (the document manager's open command, as the file browser
+does), wait until the status bar shows the kernel idle, Run > Run All Cells, wait until every code cell has run and the
 kernel is idle again, then focus a slider handle of an explorer (noUiSlider)
 and press the arrow key; assert the slider value changed, the explorer's
 image changed (different PNG bytes), no error appeared and the explorer's
-status line (class ``cc-status``) reports the update.  Every chapter that has
-an explorer is tested (read from the notebook sources).  The server is
+status line (class ``cc-status``) reports the update; then close the notebook
+and shut its kernel down.  Every chapter that has an explorer is tested (read
+from the notebook sources).  The server is
 shut down through its REST API at the end (terminated/killed if that fails,
 also when a test failed) and must exit cleanly.
 
@@ -169,7 +172,9 @@ def lab(tmp_path_factory):
     cmd = [sys.executable, "-m", "jupyterlab", "--no-browser",
            "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}",
            "--ServerApp.port_retries=0", f"--IdentityProvider.token={token}",
-           f"--ServerApp.root_dir={root}", "--ServerApp.terminals_enabled=False"]
+           f"--ServerApp.root_dir={root}", "--ServerApp.terminals_enabled=False",
+           # window.jupyterapp: the tests open and close notebooks in one page
+           "--LabApp.expose_app_in_browser=True"]
     if hasattr(os, "geteuid") and os.geteuid() == 0:
         cmd.append("--allow-root")          # JupyterLab refuses root otherwise
     log_path = tmp / "jupyterlab.log"
@@ -279,25 +284,85 @@ def _menu(page, menu, item):
 # ---------------------------------------------------------------------------
 # the test
 # ---------------------------------------------------------------------------
+class LabPage:
+    """One chromium page holding JupyterLab, kept from chapter to chapter on a
+    worker: JupyterLab is loaded once, and each chapter is opened in it as a
+    reader opens a notebook from the file browser, then closed (its kernel shut
+    down) before the next one.  After a failure the page is loaded anew."""
+
+    def __init__(self, browser, lab):
+        self.browser, self.lab = browser, lab
+        self.context = self.page = None
+        self.errors: list[str] = []
+
+    def ready(self):
+        if self.page is None:
+            self.context = self.browser.new_context(viewport={"width": 1400, "height": 1000})
+            self.page = self.context.new_page()
+            self.page.on("pageerror", lambda e: self.errors.append(str(e)))
+            self.page.goto(f"{self.lab.base}/lab/workspaces/cc-tests?reset&token={self.lab.token}",
+                           wait_until="domcontentloaded", timeout=OPEN_MS)
+            self.page.wait_for_function(JS_APP_READY, timeout=OPEN_MS)
+        return self.page
+
+    def open(self, path):
+        self.page.evaluate(JS_OPEN, path)
+
+    def close_notebook(self):
+        """Close the open notebooks without the "save your changes?" dialog
+        (the run left them modified; nothing is written back)."""
+        self.page.evaluate(JS_CLOSE_ALL)
+
+    def reset(self):
+        if self.context is not None:
+            try:
+                self.context.close()
+            except Exception:  # noqa: BLE001 - the page is dropped anyway
+                pass
+        self.context = self.page = None
+
+
+JS_APP_READY = """() => !!(window.jupyterapp && window.jupyterapp.shell
+    && document.querySelector('.jp-LabShell') && window.jupyterapp.serviceManager.isReady)"""
+
+JS_OPEN = """async (path) => {
+  await window.jupyterapp.commands.execute('docmanager:open', {path, factory: 'Notebook'});
+}"""
+
+JS_CLOSE_ALL = """() => {
+  const app = window.jupyterapp;
+  for (const w of [...app.shell.widgets('main')]) {
+    if (w.context && w.context.model) w.context.model.dirty = false;
+    w.dispose();
+  }
+}"""
+
+
+@pytest.fixture(scope="session")
+def lab_page(browser, lab):
+    holder = LabPage(browser, lab)
+    yield holder
+    holder.reset()
+
+
 @pytest.mark.parametrize("notebook", list(CHAPTERS))
-def test_run_all_and_move_a_slider(browser, lab, notebook, tmp_path, machine_use):
+def test_run_all_and_move_a_slider(lab_page, lab, notebook, tmp_path, machine_use):
     # the Run All loads the machine: the paint timings of test_light_pages wait
     with machine_use():
-        _run_all_and_move_a_slider(browser, lab, notebook, tmp_path)
+        _run_all_and_move_a_slider(lab_page, lab, notebook, tmp_path)
 
 
-def _run_all_and_move_a_slider(browser, lab, notebook, tmp_path):
+def _run_all_and_move_a_slider(lab_page, lab, notebook, tmp_path):
     explorer_index = CHAPTERS[notebook]
     workspace = re.sub(r"\W", "-", notebook)
-    context = browser.new_context(viewport={"width": 1400, "height": 1000})
-    page_errors: list[str] = []
-    page = context.new_page()
+    page = lab_page.ready()
+    errors_before = len(lab_page.errors)
+    ok = False
     try:
-        page.on("pageerror", lambda e: page_errors.append(str(e)))
         t0 = time.monotonic()
-        page.goto(f"{lab.base}/lab/workspaces/{workspace}/tree/book/{notebook}"
-                  f"?reset&token={lab.token}", wait_until="domcontentloaded", timeout=OPEN_MS)
-        page.wait_for_selector(".jp-NotebookPanel .jp-Cell", timeout=OPEN_MS)
+        lab_page.open(f"book/{notebook}")
+        page.wait_for_selector(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-Cell",
+                               timeout=OPEN_MS)
         # reliably ready: the status bar shows the kernel idle
         _wait(page, "the kernel to be idle after opening", JS_KERNEL_IDLE, KERNEL_STATUS)
         t_open = time.monotonic() - t0
@@ -376,12 +441,14 @@ def _run_all_and_move_a_slider(browser, lab, notebook, tmp_path):
         status = explorer.locator(".cc-status").first.text_content(timeout=10_000)
         assert re.search(r"updated in \d+ ms", status) and "Error" not in status, (
             f"{notebook}: status line after the update: {status!r}")
+        page_errors = lab_page.errors[errors_before:]
         assert not page_errors, f"{notebook}: uncaught exceptions in JupyterLab: {page_errors}"
         if os.environ.get("BROWSER_TESTS_SCREENSHOTS"):
             page.screenshot(path=str(Path(os.environ["BROWSER_TESTS_SCREENSHOTS"])
                                      / f"{workspace}.png"))
         print(f"{notebook}: open {t_open:.1f} s, run all {t_run:.1f} s, "
               f"slider {value_before} -> {value_after}, update {t_update:.1f} s")
+        ok = True
     except BaseException:
         shot = tmp_path / f"{workspace}.png"
         try:
@@ -391,7 +458,13 @@ def _run_all_and_move_a_slider(browser, lab, notebook, tmp_path):
             pass
         raise
     finally:
-        context.close()
+        try:
+            if ok:
+                lab_page.close_notebook()
+        except Exception:  # noqa: BLE001 - a page that cannot close is loaded anew
+            ok = False
+        if not ok:                      # the next chapter starts from a fresh page
+            lab_page.reset()
         # stop this notebook's kernel (the server shuts down at the end anyway)
         try:
             for s in lab.api("/api/sessions"):
