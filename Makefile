@@ -242,15 +242,15 @@ nbval: setup
 # nbval in the book's static-explorer mode, keeping each executed chapter
 # (outputs and widget state) in $(NB_CACHE) for `make html REUSE_EXECUTED=1`
 # (tests/plugins/nbval_cache.py).  Two chapters at once, a whole chapter per
-# worker (--dist loadgroup, the plugin's groups), chapter 15's openwind runs
-# first and the ledger of chapter 18 after them on the same worker (it reads
-# them): 460 s against 616 s one after the other in the same conditions, where
-# chapter 15's runs kept one core idle for four minutes.
+# worker (--dist loadfile), chapter 15's openwind runs first and the ledger of
+# chapter 18 last (the plugin orders them): 460 s against 616 s one after the
+# other in the same conditions, where chapter 15's runs kept one core idle for
+# four minutes.
 nbval-for-book: setup
 	rm -rf $(NB_CACHE)
 	CLARINET_STATIC_EXPLORERS=1 CLARINET_NBVAL_CACHE=$(NB_CACHE) \
 	  PYTHONPATH=tests/plugins $(VPY) -m pytest -p nbval_cache -n $(TEST_WORKERS) \
-	  --dist loadgroup --durations=15 $(NBVAL_OPTS)
+	  --dist loadfile --durations=15 $(NBVAL_OPTS)
 
 # ------------------------------------------------------------- notebooks --
 

@@ -842,6 +842,7 @@ class LiveFigure:
         # physics and its caches are never run concurrently by an explorer
         self._computing = threading.Lock()
         self._kept = threading.Lock()     # the kept data sets themselves
+        self._passing = threading.Lock()  # a refined picture passed on, or superseded
         # one drawing at a time (the reader's nearest picture, a refinement)
         self._drawing = threading.RLock()
         self._generation = 0
@@ -922,9 +923,17 @@ class LiveFigure:
         the reader's picture meanwhile stays the nearest one computed.  A later
         call supersedes this one: its picture is computed (and kept) but not
         passed on.  Returns the thread."""
-        self._wanted += 1
-        wanted = self._wanted
+        with self._passing:
+            self._wanted += 1
+            wanted = self._wanted
         self._generation += 1            # a running prefetch stops before its next set
+
+        def pass_on(png, exc):
+            # under the lock of cancel(): a picture superseded meanwhile is
+            # never passed on after the one that superseded it
+            with self._passing:
+                if self._wanted == wanted:
+                    done(png, exc)
 
         def run():
             try:
@@ -933,11 +942,9 @@ class LiveFigure:
                     return
                 png = self.png(**kw)
             except Exception as exc:     # out of the domain: shown on the status line
-                if self._wanted == wanted:
-                    done(None, exc)
+                pass_on(None, exc)
                 return
-            if self._wanted == wanted:
-                done(png, None)
+            pass_on(png, None)
 
         thread = threading.Thread(target=run, name="explorer-refine", daemon=True)
         thread.start()
@@ -945,8 +952,10 @@ class LiveFigure:
 
     def cancel(self):
         """Supersede the refinement under way (:meth:`refine`): its picture is
-        not passed on (the reader has moved on to another value)."""
-        self._wanted += 1
+        not passed on (the reader has moved on to another value); a picture
+        being passed on is passed on before this returns."""
+        with self._passing:
+            self._wanted += 1
 
     def prefetch(self, kws):
         """Compute in a background thread the data of the parameter sets ``kws``

@@ -33,28 +33,22 @@ import pytest
 
 ENV_VAR = "CLARINET_NBVAL_CACHE"
 
-#: chapters run first when the chapters are spread over pytest-xdist workers
-#: (``--dist loadgroup``, a whole chapter per worker): chapter 15 runs every
-#: openwind simulation (about 3 minutes, the longest chapter by far), so that it
-#: starts at once on one worker while the other goes through the rest
+#: chapters run first and last when the chapters are spread over pytest-xdist
+#: workers (``--dist loadfile``): chapter 15 runs every openwind simulation (about
+#: 4 minutes, the longest chapter by far), so that it starts at once on one worker
+#: while the other goes through the rest; chapter 18's ledger reads those
+#: simulations from the disk cache, so it comes last (run before they are stored,
+#: it computes them a second time)
 FIRST = ("15_real_simulator.ipynb",)
-#: chapters run last, each on the worker of the chapter named, right after it:
-#: chapter 18's ledger reads chapter 15's openwind runs from the disk cache, and
-#: run while they are still being computed (the other worker reaches it first)
-#: it computes them a second time (76 s instead of about 10 for its cell of the
-#: rows beyond the article)
-AFTER = {"18_reproduction.ipynb": "15_real_simulator.ipynb"}
+LAST = ("18_reproduction.ipynb",)
 
 
-@pytest.hookimpl(tryfirst=True)     # before pytest-xdist reads the xdist_group marks
 def pytest_collection_modifyitems(config, items):
     def rank(item):
         name = item.path.name
-        return (0, FIRST.index(name)) if name in FIRST else (2, 0) if name in AFTER else (1, 0)
+        return 0 if name in FIRST else 2 if name in LAST else 1
 
     items.sort(key=rank)   # stable: the cells of a notebook keep their order
-    for item in items:     # one work unit per chapter, or per chapter and its followers
-        item.add_marker(pytest.mark.xdist_group(AFTER.get(item.path.name, item.path.name)))
 
 
 def pytest_configure(config):
