@@ -680,3 +680,18 @@ def test_a_kept_set_is_read_while_another_is_computed():
     finally:
         gate.set()
         t.join()
+
+
+def test_a_refined_picture_reports_the_time_of_its_data():
+    # the data is computed before the drawing: its seconds are the picture's
+    # "data" timing (png() alone would find it kept and report about 0)
+    import time as _time
+    from clarinet_core.book.figures import make_figure
+
+    def slow(a=0.5, n=1):
+        _time.sleep(0.05)
+        return {"a": a, "n": n}
+
+    lf = live.LiveFigure(make_figure(slow, _plot_n, "toy"))
+    lf.refine({"a": 0.3}, lambda png, exc: None).join()
+    assert lf.timings["data"] >= 0.05

@@ -937,10 +937,15 @@ class LiveFigure:
 
         def run():
             try:
+                t0, c0 = time.perf_counter(), time.thread_time()
                 self.data(**kw)
+                took = time.perf_counter() - t0, time.thread_time() - c0
                 if self._wanted != wanted:
                     return
-                png = self.png(**kw)
+                with self._drawing:
+                    png = self.png(**kw)
+                    # the picture's data was computed just before, not by png()
+                    self.timings.update(data=took[0], data_cpu=took[1])
             except Exception as exc:     # out of the domain: shown on the status line
                 pass_on(None, exc)
                 return
