@@ -96,6 +96,20 @@ def test_ramp_gamma_is_the_linear_ramp_after_the_rise():
     assert ts.ramp_gamma(0.0, g0, eps, tau, rise=0.0) == g0
 
 
+def test_openwinds_mouth_pressure_is_ramp_gamma_bit_for_bit():
+    # the callback openwind calls at every step checks the rise once, then does
+    # ramp_gamma's operations: the same γ(t), bit for bit, at every step of a run
+    tau, g0, eps = 2.3e-3, 0.1, 0.005
+    t = np.linspace(0.0, 40 * tau, 20_001)
+    for rise in (0.0, 0.1):
+        gamma = td._ramp(g0, eps, tau, rise)
+        got = np.array([gamma(float(v)) for v in t])
+        assert np.array_equal(got.view(np.uint64),
+                              ts.ramp_gamma(t, g0, eps, tau, rise).view(np.uint64))
+    with pytest.raises(ValueError, match="rise"):
+        td._ramp(g0, eps, tau, -0.1)
+
+
 def test_map_signal_rise_changes_only_the_first_phases_of_the_first_round_trip():
     # after the rise γ(t) is the step's: the phases s >= rise τ are the same map
     # iterations, the phases s < rise τ start from a lower γ

@@ -61,7 +61,7 @@ import numpy as np
 from clarinet_core.numerics.arith import (check_lam, check_positive, check_range,
                                           check_zeta)
 from clarinet_core.experiments.time_signals import (SAMPLES_PER_ROUND_TRIP, deviation,
-                                                    onset, ramp_gamma,
+                                                    _ramp_gamma, onset, ramp_gamma,
                                                     round_trip_envelope, smooth_step,
                                                     waves_from_pressure_flow)
 from clarinet_core.experiments.cache import cached
@@ -345,8 +345,11 @@ class Run:
 
 
 def _ramp(gamma0, eps, tau, rise):
+    # openwind asks for γ at every time step: the rise is checked once here
+    check_range("rise", rise, 0.0)
+
     def gamma(t):
-        return ramp_gamma(t, gamma0, eps, tau, rise)
+        return _ramp_gamma(t, gamma0, eps, tau, rise)
     return gamma
 
 
@@ -388,8 +391,8 @@ def _simulate_openwind(P):
 
 
 @cached(persist=True, memory=False, directory=cache_dir,
-        depends=(_simulate_openwind, _contact, _ramp, ramp_gamma, smooth_step, _physics,
-                 RunParams, round_trip_time, sound_speed))
+        depends=(_simulate_openwind, _contact, _ramp, ramp_gamma, _ramp_gamma, smooth_step,
+                 _physics, RunParams, round_trip_time, sound_speed))
 def openwind_raw(params, openwind_version=OPENWIND_VERSION, contact=None):
     """openwind's raw output for ``params``, stored on disk.
 

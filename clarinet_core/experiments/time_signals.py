@@ -99,6 +99,12 @@ def ramp_gamma(t, gamma0, eps, tau, rise=0.0):
     ndarray (a float for a scalar ``t``)
     """
     check_range("rise", rise, 0.0)
+    return _ramp_gamma(t, gamma0, eps, tau, rise)
+
+
+def _ramp_gamma(t, gamma0, eps, tau, rise):
+    """:func:`ramp_gamma` without its check, for a caller that checked ``rise``
+    once and asks at every time step of a simulation (the same operations)."""
     t = np.asarray(t, float)
     lin = eps * t / tau
     g = gamma0 + lin if rise == 0 else gamma0 * smooth_step(t / (rise * tau)) + lin
