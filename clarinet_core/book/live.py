@@ -821,7 +821,6 @@ class LiveFigure:
     a new one (its picture can be shown at once) and :meth:`refine` computes
     the new picture in a background thread; the drawings are made one at a
     time, and a kept data set is read even while another is being computed.
-    ``last_compute``: seconds of the last data set that had to be computed.
 
     ``timings`` (seconds of the last :meth:`png`): ``data``, ``plot`` (the
     figure function's drawing calls), ``png`` = ``render`` (Agg) + ``encode``
@@ -848,10 +847,7 @@ class LiveFigure:
         self._generation = 0
         self._wanted = 0
         self.prefetched = {}
-        # the parameters of each kept data set, and the seconds the last data
-        # set that was not kept took to compute
-        self._kws = {}
-        self.last_compute = 0.0
+        self._kws = {}                    # the parameters of each kept data set
 
     @staticmethod
     def _key(kw):
@@ -878,9 +874,7 @@ class LiveFigure:
             with self._kept:              # computed meanwhile by another thread
                 if key in self._data:
                     return self._data[key]
-            t0 = time.perf_counter()
             d = self.fig_func.data(**kw)
-            self.last_compute = time.perf_counter() - t0
             with self._kept:
                 self._data[key] = d
                 self._kws[key] = dict(kw)
