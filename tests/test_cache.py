@@ -143,6 +143,15 @@ def stored(n):
     with open(os.environ["CALLS_FILE"], "a") as fh:
         fh.write("call\\n")
     return dict(x=np.arange(n, dtype=float))
+
+
+@cached(persist=True)
+def slow(n):
+    import time
+    with open(os.environ["CALLS_FILE"], "a") as fh:
+        fh.write("call\\n")
+    time.sleep(1.0)
+    return dict(x=np.arange(n, dtype=float))
 '''
 
 
@@ -179,6 +188,48 @@ def test_a_persistent_result_is_read_back_in_a_fresh_process(stored_module):
     assert _calls(tmp) == 1
     files = list((tmp / "cache" / "experiments" / "stored_mod.stored").glob("*.pkl"))
     assert len(files) == 1 and not list(files[0].parent.glob("*.tmp*"))
+
+
+def test_two_processes_asking_at_once_compute_a_result_once(stored_module):
+    # the second waits on the key's lock while the first computes (1 s), then
+    # reads the stored result: one call, one "computed" and one "disk"
+    tmp = stored_module
+    code = textwrap.dedent("""
+        from stored_mod import slow
+        v, source = slow.call(4)
+        print(source, v["x"].sum())
+    """)
+    env = dict(os.environ, CLARINET_CACHE_DIR=str(tmp / "cache"),
+               CALLS_FILE=str(tmp / "calls.txt"),
+               PYTHONPATH=os.pathsep.join([str(tmp), os.environ.get("PYTHONPATH", "")]))
+    procs = [subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True) for _ in range(2)]
+    outs = [p.communicate(timeout=120) for p in procs]
+    assert [p.returncode for p in procs] == [0, 0], [e for _, e in outs]
+    assert sorted(o.strip() for o, _ in outs) == ["computed 6.0", "disk 6.0"]
+    assert _calls(tmp) == 1
+
+
+def test_two_threads_asking_at_once_compute_a_result_once(stored_module, monkeypatch):
+    # the explorer's background thread and the kernel's share the lock too
+    import threading
+
+    tmp = stored_module
+    monkeypatch.setenv("CLARINET_CACHE_DIR", str(tmp / "cache"))
+    monkeypatch.setenv("CALLS_FILE", str(tmp / "calls.txt"))
+    monkeypatch.syspath_prepend(str(tmp))
+    import stored_mod
+
+    sources = []
+    threads = [threading.Thread(target=lambda: sources.append(stored_mod.slow.call(3)[1]))
+               for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=60)
+    stored_mod.slow.clear()
+    assert sorted(sources) == ["computed", "disk"]
+    assert _calls(tmp) == 1
 
 
 def test_a_corrupt_file_is_recomputed_with_a_warning(stored_module):

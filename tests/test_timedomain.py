@@ -286,6 +286,25 @@ def test_cache_returns_the_same_run():
                                               and math.isnan(b.onset_gamma))
 
 
+def test_run_many_is_run_of_each_with_the_missing_runs_in_workers():
+    # two short runs computed side by side in two worker processes, then read from
+    # the store: the same signals, bit for bit, as run() in this process
+    ps = [td.RunParams(eps=0.02, gamma_end=0.3, l_ele=0.1, order=4),
+          td.RunParams(eps=0.02, gamma_end=0.3, l_ele=0.1, order=4, zeta=0.4)]
+    many = td.run_many(ps + ps[:1], workers=2)
+    assert all(m.from_cache for m in many)            # openwind ran in the workers
+    for m, p in zip(many, ps + ps[:1]):
+        r = td.run(p, use_cache=False)
+        assert r.params == m.params
+        np.testing.assert_array_equal(r.p, m.p)
+        np.testing.assert_array_equal(r.env_w, m.env_w)
+
+
+def test_run_many_names_a_bad_worker_count():
+    with pytest.raises(ValueError, match="workers"):
+        td.run_many([td.RunParams(l_ele=0.1, order=4)], workers=0)
+
+
 def test_cache_key_depends_on_every_parameter():
     # the stored raw run is keyed by every field of RunParams and the openwind version
     key = td.openwind_raw.key

@@ -32,8 +32,12 @@ Storage
 Persistent results are pickles under ``experiments/<module.qualname>/`` of
 :func:`clarinet_core.experiments.paths.cache_root`, one file per key, written to a
 temporary file in the same directory and moved into place with
-:func:`!os.replace` (a reader never sees a partial file; two processes
-computing the same key both write a whole file).  A file that cannot be
+:func:`!os.replace` (a reader never sees a partial file).  A result missing
+from the disk is computed under an exclusive lock of its key (``fcntl.flock``
+on ``<key>.lock`` beside the file, where the system has it): a second
+process or thread that asks for the same key meanwhile waits, then reads the
+stored result instead of computing it again.  A computation only asks for
+results it depends on, so two holders never wait for each other.  A file that cannot be
 read is recomputed with a :class:`CacheWarning` and overwritten.  Old files
 of a changed code are not read again; ``clear_cache(disk=True)`` removes
 them.
@@ -43,6 +47,7 @@ tuples and dataclasses) is made read-only.
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import functools
 import hashlib
@@ -58,6 +63,11 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+
+try:
+    import fcntl
+except ImportError:                                # pragma: no cover - Windows
+    fcntl = None
 
 from clarinet_core.experiments.paths import cache_root
 from clarinet_core.experiments.sweep import _canon
@@ -314,21 +324,50 @@ class _Cached:
                                      if n not in self.ignore))
         if not refresh and self.memory and key in self.cache:
             return self.cache[key], "memory"
-        if self.persist and not refresh:
+        if not self.persist:
+            value = _readonly(self.func(*b.args, **b.kwargs))
+            if self.memory:
+                self.cache[key] = value
+            return value, "computed"
+        if not refresh:
             value, ok = self._load(key)
             if ok:
-                value = _readonly(value)
-                if self.memory:
-                    self.cache[key] = value
-                return value, "disk"
-        value = _readonly(self.func(*b.args, **b.kwargs))
-        if self.persist:
+                return self._kept(key, value), "disk"
+        with self._computing(key):
+            if not refresh:
+                # another process or thread may have stored it while this one
+                # waited (a file that cannot be read was reported above)
+                value, ok = self._load(key, warn=False)
+                if ok:
+                    return self._kept(key, value), "disk"
+            value = _readonly(self.func(*b.args, **b.kwargs))
             self._store(key, value)
         if self.memory:
             self.cache[key] = value
         return value, "computed"
 
-    def _load(self, key):
+    def _kept(self, key, value):
+        value = _readonly(value)
+        if self.memory:
+            self.cache[key] = value
+        return value
+
+    @contextlib.contextmanager
+    def _computing(self, key):
+        """Hold the exclusive lock of ``key`` (``<key>.lock`` beside its file)."""
+        if fcntl is None:                          # no flock: compute, as before
+            yield
+            return
+        path = self._path(key, ".lock")
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        with open(path, "a+b") as fh:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_EX)
+            try:
+                yield
+            finally:
+                fcntl.flock(fh.fileno(), fcntl.LOCK_UN)
+
+    def _load(self, key, warn=True):
         path = self._path(key)
         try:
             with open(path, "rb") as fh:
@@ -336,9 +375,10 @@ class _Cached:
         except FileNotFoundError:
             return None, False
         except Exception as exc:                  # a torn, foreign or stale file
-            warnings.warn(f"{self.name}: the stored result {path} cannot be read "
-                          f"({type(exc).__name__}: {exc}); computing it again",
-                          CacheWarning, stacklevel=4)
+            if warn:
+                warnings.warn(f"{self.name}: the stored result {path} cannot be read "
+                              f"({type(exc).__name__}: {exc}); computing it again",
+                              CacheWarning, stacklevel=4)
             return None, False
 
     def _store(self, key, value):
@@ -360,8 +400,9 @@ class _Cached:
             if self.directory is None:
                 shutil.rmtree(self._dir(), ignore_errors=True)
             else:                                  # a shared directory: this function's files only
-                for p in Path(self._dir()).glob("*.pkl"):
-                    p.unlink(missing_ok=True)
+                for pattern in ("*.pkl", "*.lock"):
+                    for p in Path(self._dir()).glob(pattern):
+                        p.unlink(missing_ok=True)
 
 
 def _lookup(module, qualname):

@@ -45,6 +45,7 @@ environment variable ``CLARINET_OPENWIND_CACHE`` to use another directory.
 from __future__ import annotations
 
 import collections.abc
+import concurrent.futures
 import contextlib
 import importlib.metadata
 import io
@@ -58,8 +59,8 @@ from pathlib import Path
 
 import numpy as np
 
-from clarinet_core.numerics.arith import (check_lam, check_positive, check_range,
-                                          check_zeta)
+from clarinet_core.numerics.arith import (check_int, check_lam, check_positive,
+                                          check_range, check_zeta)
 from clarinet_core.experiments.time_signals import (SAMPLES_PER_ROUND_TRIP, deviation,
                                                     _ramp_gamma, onset, ramp_gamma,
                                                     round_trip_envelope, smooth_step,
@@ -68,7 +69,7 @@ from clarinet_core.experiments.cache import cached
 from clarinet_core.experiments.paths import cache_root
 
 __all__ = ["OPENWIND_VERSION", "QUASI_STATIC_REED", "CLARINET_REED",
-           "MESHES", "RADIATIONS", "LOSSES", "RunParams", "Run", "run", "openwind_raw",
+           "MESHES", "RADIATIONS", "LOSSES", "RunParams", "Run", "run", "run_many", "openwind_raw",
            "cache_dir", "sound_speed", "round_trip_time", "rate_from_eps",
            "eps_from_rate", "effective_lambda", "bore_static_threshold"]
 
@@ -469,6 +470,52 @@ def run(params=None, use_cache=True, **kwargs):
                dt=float(raw["dt"]), n_dof=int(raw["n_dof"]), seconds=float(raw["seconds"]),
                from_cache=source != "computed")
 
+
+
+def _stored_raw(P):
+    """openwind's raw output for ``P``, computed and stored if missing (a worker's
+    task of :func:`run_many`; the stored file is what it hands back)."""
+    openwind_raw.call(P)
+
+
+def _cost(P):
+    # openwind's work grows with the simulated time over the time step (which
+    # shrinks with the element length) times the degrees of freedom
+    per_metre = (P.order or 1) / (P.l_ele or 0.01)
+    return P.duration * per_metre * per_metre
+
+
+def run_many(params, workers=None):
+    """:func:`run` for each of ``params``, the missing openwind runs side by side.
+
+    The runs whose raw output is not stored yet are computed first, each in
+    a worker process of its own (``workers`` at once, by default one per
+    core the process may use), the longest first; then every run is read
+    from the store in order.  The results are those of :func:`run`, one by
+    one.
+
+    Parameters
+    ----------
+    params : sequence of RunParams
+    workers : int, optional
+        Processes running openwind at once (1: none, every run in this process).
+
+    Returns
+    -------
+    list of Run
+    """
+    P = [p.validate() for p in params]
+    if workers is None:
+        workers = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") \
+            else (os.cpu_count() or 1)
+    check_int("workers", workers, 1, 256)
+    missing = list({p: None for p in P if not os.path.isfile(openwind_raw.path(p))})
+    if workers > 1 and len(missing) > 1:
+        missing.sort(key=_cost, reverse=True)
+        with concurrent.futures.ProcessPoolExecutor(min(int(workers), len(missing))) as pool:
+            for f in [pool.submit(_stored_raw, p) for p in missing]:
+                f.result()
+    return [run(p) for p in P]
 
 
 

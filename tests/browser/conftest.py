@@ -344,8 +344,71 @@ def visible_scrollbar_browser(playwright_instance):
     yield from _launched(playwright_instance, exe, ignore_default_args=["--hide-scrollbars"])
 
 
+#: what the first explorer of a page shows, once it has arrived: {t: when its
+#: response ended, ms since the navigation started; null for a picture that is
+#: not a file of its own}, else null
+JS_FIRST_FRAME = """() => {
+  const img = document.querySelector('.cc-static-explorer img.cc-frame');
+  if (!img || !img.complete || !img.naturalWidth) return null;
+  const e = performance.getEntriesByName(img.src)[0];
+  return {t: e ? e.responseEnd : null};
+}"""
+
+JS_FIRST_PAINT = """() => performance.getEntriesByType('paint')
+    .some(e => e.name === 'first-contentful-paint')"""
+
+
+def watch_network(context, page):
+    """Record what ``page`` fetches (CDP, from before its load, the browser's cache
+    off): call the returned function for ``{by_url: {url: [on the wire, decoded]},
+    wire, decoded}`` (bytes) of what has arrived so far."""
+    cdp = context.new_cdp_session(page)
+    cdp.send("Network.enable")
+    cdp.send("Network.setCacheDisabled", {"cacheDisabled": True})
+    urls, wire, decoded = {}, {}, {}
+    cdp.on("Network.requestWillBeSent",
+           lambda e: urls.__setitem__(e["requestId"], e["request"]["url"]))
+    cdp.on("Network.dataReceived", lambda e: decoded.__setitem__(
+        e["requestId"], decoded.get(e["requestId"], 0) + e["dataLength"]))
+    cdp.on("Network.loadingFinished",
+           lambda e: wire.__setitem__(e["requestId"], e["encodedDataLength"]))
+
+    def so_far():
+        by_url = {}
+        for rid, n in list(wire.items()):
+            u = urls.get(rid, rid)
+            w, d = by_url.get(u, (0, 0))
+            by_url[u] = [w + n, d + decoded.get(rid, 0)]
+        return dict(by_url=by_url, wire=sum(w for w, _ in by_url.values()),
+                    decoded=sum(d for _, d in by_url.values()))
+    return cdp, so_far
+
+
+def settled_before_a_slider_moves(page, so_far, timeout):
+    """What a reader's browser has fetched once the page has settled untouched:
+    painted, widgets rendered, the first explorer's picture arrived, the
+    network idle (:func:`watch_network`'s record, with the paint entries (ms),
+    ``first_frame`` and ``n_explorers``)."""
+    page.wait_for_function(JS_FIRST_PAINT, timeout=timeout)
+    paint = {e["name"]: e["startTime"] for e in page.evaluate(
+        "() => performance.getEntriesByType('paint').map(e => e.toJSON())")}
+    page.wait_for_function(JS_WIDGETS_RENDERED, timeout=timeout)
+    first_frame = None
+    n_explorers = page.locator(".cc-static-explorer").count()
+    if n_explorers:
+        page.wait_for_function(JS_FIRST_FRAME, timeout=timeout)
+        first_frame = page.evaluate(JS_FIRST_FRAME)["t"]
+    page.wait_for_load_state("networkidle", timeout=timeout)
+    return dict(so_far(), paint=paint, first_frame=first_frame, n_explorers=n_explorers)
+
+
+#: width of the visit whose network record is kept (``visit(page, LIGHT_WIDTH,
+#: "network")``: :func:`settled_before_a_slider_moves`)
+LIGHT_WIDTH = "desktop1300"
+
+
 @pytest.fixture(scope="session")
-def visit(visible_scrollbar_browser, book_server, once_per_run):
+def visit(visible_scrollbar_browser, compressing_book_server, once_per_run):
     """``visit(page, width, script)``: what ``script`` returned on the page.
 
     Each page is loaded once per width in the whole run (``once_per_run``), as a
@@ -358,12 +421,18 @@ def visit(visible_scrollbar_browser, book_server, once_per_run):
 
     cache: dict[tuple[str, str], dict] = {}
 
+    book_server = compressing_book_server
+
     def load(page_name: str, width: str) -> dict:
         ctx = visible_scrollbar_browser.new_context(service_workers="block", **WIDTHS[width])
         try:
             page = ctx.new_page()
             problems = watch_problems(page, book_server)
+            if width == LIGHT_WIDTH:
+                _cdp, so_far = watch_network(ctx, page)
             page.goto(f"{book_server}/{page_name}.html", wait_until="load", timeout=WAIT_MS)
+            network = (settled_before_a_slider_moves(page, so_far, 2 * WAIT_MS)
+                       if width == LIGHT_WIDTH else None)
             state = page.evaluate(JS_MATHJAX_DONE)
             assert state in ("ok", "no math"), state
             page.wait_for_function(JS_WIDGETS_RENDERED, timeout=WAIT_MS)
@@ -384,6 +453,7 @@ def visit(visible_scrollbar_browser, book_server, once_per_run):
             seen = {name: page.evaluate(js) if arg is None else page.evaluate(js, arg)
                     for name, (js, arg) in sorted(PAGE_SCRIPTS.items())}
             seen["problems"] = list(problems)          # of the page's load
+            seen["network"] = network
             if DARK_SCRIPTS and width == DARK_WIDTH:
                 # as a reader whose system turns dark while the page is open
                 # (the theme's "auto" mode follows the media query)

@@ -3,11 +3,14 @@ soon a page paints on a slow connection.
 
 Every page of the table of contents is visited once in chromium (offline, see
 conftest), from a server that compresses text as web hosts do
-(``compressing_book_server``), and left to settle as a reader who has not
-touched a slider sees it: loaded, widgets rendered, the network idle.  The
-bytes on the wire (CDP ``Network.loadingFinished``: the page, its stylesheets,
-scripts and fonts, the picture each explorer shows first) are at most
-:data:`PAGE_LOAD_MB`.
+(``compressing_book_server``), with the browser's cache off, and left to
+settle as a reader who has not touched a slider sees it: painted, widgets
+rendered, the first explorer's picture arrived, the network idle.  That is the
+run's shared visit of the page at the desktop width (``conftest.visit``), which
+keeps this record before it goes on to load the lazy pictures and the sounds.
+The bytes on the wire (CDP ``Network.loadingFinished``: the page, its
+stylesheets, scripts and fonts, the picture each explorer shows first) are at
+most :data:`PAGE_LOAD_MB`.
 
 The :data:`N_HEAVIEST` pages that fetch the most are then loaded again over a
 :data:`MBIT_S` Mbit/s connection with :data:`LATENCY_MS` ms of latency
@@ -18,11 +21,10 @@ has arrived is printed beside it.
 """
 from __future__ import annotations
 
-import os
-
 import pytest
 
-from conftest import toc_pages
+from conftest import (LIGHT_WIDTH, settled_before_a_slider_moves, toc_pages,
+                      watch_network)
 
 pytestmark = pytest.mark.browser
 
@@ -34,80 +36,32 @@ LATENCY_MS = 40
 FIRST_PAINT_S = 3.0
 WAIT_MS = 60_000
 
-JS_WIDGETS_RENDERED = """() => [...document.querySelectorAll(
-    'script[type="application/vnd.jupyter.widget-view+json"]')]
-    .every(s => s.parentElement.querySelector('.jupyter-widgets'))"""
-
-# the picture that the first explorer shows, once it has arrived: {t: when its
-# response ended, ms since the navigation started; null for a picture that is
-# not a file of its own}, else null
-JS_FIRST_FRAME = """() => {
-  const img = document.querySelector('.cc-static-explorer img.cc-frame');
-  if (!img || !img.complete || !img.naturalWidth) return null;
-  const e = performance.getEntriesByName(img.src)[0];
-  return {t: e ? e.responseEnd : null};
-}"""
-
 
 def _visit(browser, url, throttle=False):
-    """Load ``url`` in a new context; returns the bytes on the wire and decoded,
-    per URL, and the page's paint entries (ms)."""
+    """Load ``url`` in a new context over a throttled connection; what it fetched
+    before a slider moves (``conftest.settled_before_a_slider_moves``)."""
     context = browser.new_context(viewport={"width": 1280, "height": 900},
                                   service_workers="block")
     try:
         page = context.new_page()
-        cdp = context.new_cdp_session(page)
-        cdp.send("Network.enable")
-        cdp.send("Network.setCacheDisabled", {"cacheDisabled": True})
+        cdp, so_far = watch_network(context, page)
         if throttle:
             rate = MBIT_S * 1e6 / 8                     # bytes per second
             cdp.send("Network.emulateNetworkConditions", {
                 "offline": False, "latency": LATENCY_MS,
                 "downloadThroughput": rate, "uploadThroughput": rate})
-        urls, wire, decoded = {}, {}, {}
-        cdp.on("Network.requestWillBeSent",
-               lambda e: urls.__setitem__(e["requestId"], e["request"]["url"]))
-        cdp.on("Network.dataReceived", lambda e: decoded.__setitem__(
-            e["requestId"], decoded.get(e["requestId"], 0) + e["dataLength"]))
-        cdp.on("Network.loadingFinished",
-               lambda e: wire.__setitem__(e["requestId"], e["encodedDataLength"]))
         page.goto(url, wait_until="load", timeout=WAIT_MS)
-        page.wait_for_function("""() => performance.getEntriesByType('paint')
-            .some(e => e.name === 'first-contentful-paint')""", timeout=WAIT_MS)
-        paint = {e["name"]: e["startTime"] for e in page.evaluate(
-            "() => performance.getEntriesByType('paint').map(e => e.toJSON())")}
-        page.wait_for_function(JS_WIDGETS_RENDERED, timeout=WAIT_MS)
-        first_frame = None
-        n_explorers = page.locator(".cc-static-explorer").count()
-        if n_explorers:
-            page.wait_for_function(JS_FIRST_FRAME, timeout=WAIT_MS)
-            first_frame = page.evaluate(JS_FIRST_FRAME)["t"]
-        page.wait_for_load_state("networkidle", timeout=WAIT_MS)
-        by_url = {}
-        for rid, n in wire.items():
-            u = urls.get(rid, rid)
-            w, d = by_url.get(u, (0, 0))
-            by_url[u] = (w + n, d + decoded.get(rid, 0))
-        return dict(by_url=by_url, wire=sum(w for w, _ in by_url.values()),
-                    decoded=sum(d for _, d in by_url.values()), paint=paint,
-                    first_frame=first_frame, n_explorers=n_explorers)
+        return settled_before_a_slider_moves(page, so_far, WAIT_MS)
     finally:
         context.close()
 
 
 @pytest.fixture(scope="session")
-def loads(browser, compressing_book_server, once_per_run):
-    """``{page: visit}`` of every page of the table of contents (no throttling).
-
-    Each page is visited once in the whole run (``once_per_run``), whichever
-    worker asks.  Workers go through the pages in opposite orders, so that two of
-    them share the visits instead of waiting for each other's."""
-    worker = os.environ.get("PYTEST_XDIST_WORKER", "gw0")
-    order = PAGES if int(worker.removeprefix("gw") or 0) % 2 == 0 else PAGES[::-1]
-    out = {p: once_per_run(f"light-{p}",
-                           lambda p=p: _visit(browser, f"{compressing_book_server}/{p}.html"))
-           for p in order}
-    return {p: out[p] for p in PAGES}
+def loads(visit):
+    """``{page: what it fetched}`` for every page of the table of contents (no
+    throttling): the network record of the run's shared visit at the desktop
+    width, taken before that visit loads the lazy pictures and the sounds."""
+    return {p: visit(p, LIGHT_WIDTH, "network") for p in PAGES}
 
 
 def _mb(n):

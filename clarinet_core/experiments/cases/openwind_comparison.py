@@ -122,13 +122,15 @@ def openwind_convergence(eps_values=(0.01, 0.005),
     with ε, mesh, l_ele, order, degrees of freedom, dt, onset γ, onset minus
     the map signal's, seconds.
     """
+    cases = [(eps, m) for eps in eps_values for m in meshes]
+    done = _td.run_many([_td.RunParams(zeta=zeta, eps=eps, gamma0=gamma0,
+                                       gamma_end=gamma_end, rise=rise, **openwind_mesh(m))
+                         for eps, m in cases])
     runs, maps, rows = {}, {}, []
     for eps in eps_values:
         maps[eps] = ref = openwind_map_reference(zeta, eps, gamma0, gamma_end, rise=rise)
         for m in meshes:
-            r = _td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end, rise=rise,
-                        **openwind_mesh(m))
-            runs[(eps, m)] = r
+            runs[(eps, m)] = r = done[cases.index((eps, m))]
             rows.append({"eps": eps, "mesh": m, "l_ele": r.params.l_ele,
                          "order": r.params.order, "n_dof": r.n_dof, "dt": r.dt,
                          "onset": r.onset_gamma,
@@ -168,6 +170,10 @@ def openwind_start(eps_values=(0.01, 0.005), meshes=("fine", "finer", "converged
     the finest mesh's ripple after the step), and ``runs[(eps, mesh)]`` (the runs
     with the step).
     """
+    cases = [(eps, m) for eps in eps_values for m in meshes]
+    done = _td.run_many([_td.RunParams(zeta=zeta, eps=eps, gamma0=gamma0,
+                                       gamma_end=gamma_end, rise=0.0, **openwind_mesh(m))
+                         for eps, m in cases])
     conv = openwind_convergence(eps_values=eps_values, meshes=meshes, zeta=zeta,
                                 gamma0=gamma0, gamma_end=gamma_end, rise=rise)
     rows, runs, maps = [], {}, {}
@@ -179,9 +185,7 @@ def openwind_start(eps_values=(0.01, 0.005), meshes=("fine", "finer", "converged
                      "min_env_step": float(np.min(step_ref["env"][1])),
                      "min_env_rise": float(np.min(rise_ref["env"][1]))}
         for m in meshes:
-            r = _td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end, rise=0.0,
-                        **openwind_mesh(m))
-            runs[(eps, m)] = r
+            runs[(eps, m)] = r = done[cases.index((eps, m))]
             smooth = conv["runs"][(eps, m)]
             rip = [_run_ripple(x, at) for x in (r, smooth)]
             rows.append({"eps": eps, "mesh": m, "l_ele": r.params.l_ele,
@@ -256,14 +260,15 @@ def openwind_reed(freqs=(20e3, 8e3, 4e3, 2e3), qs=(0.5, 2.0, 6.0), eps=0.01, zet
     ``kappa``, ``mesh``, ``runs`` and ``map`` (:func:`openwind_map_reference`).
     """
     on = np.full((len(qs), len(freqs)), np.nan)
+    cases = [(i, j) for i in range(len(qs)) for j in range(len(freqs))]
+    done = _td.run_many([_td.RunParams(zeta=zeta, eps=eps, gamma0=gamma0,
+                                       gamma_end=gamma_end, kappa=kappa,
+                                       pulsation=2 * math.pi * freqs[j], qfactor=qs[i],
+                                       **openwind_mesh(mesh)) for i, j in cases])
     runs = {}
-    for i, q in enumerate(qs):
-        for j, f in enumerate(freqs):
-            r = _td.run(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end,
-                        kappa=kappa, pulsation=2 * math.pi * f, qfactor=q,
-                        **openwind_mesh(mesh))
-            on[i, j] = r.onset_gamma
-            runs[(q, f)] = r
+    for (i, j), r in zip(cases, done):
+        on[i, j] = r.onset_gamma
+        runs[(qs[i], freqs[j])] = r
     return {"freqs": freqs, "qs": qs, "onset": on, "eps": eps, "kappa": kappa,
             "mesh": mesh, "runs": runs,
             "map": openwind_map_reference(zeta, eps, gamma0, gamma_end)}
@@ -298,11 +303,12 @@ def openwind_bore(eps_values=(0.02, 0.01, 0.005),
     """
     runs = {}
     onset = {e: np.full(len(eps_values), np.nan) for e in effects}
-    for j, eps in enumerate(eps_values):
-        for e in effects:
-            r = _td.run(openwind_bore_params(e, eps, zeta, gamma0, mesh, gamma_end))
-            runs[(e, eps)] = r
-            onset[e][j] = r.onset_gamma
+    cases = [(j, e) for j in range(len(eps_values)) for e in effects]
+    done = _td.run_many([openwind_bore_params(e, eps_values[j], zeta, gamma0, mesh, gamma_end)
+                         for j, e in cases])
+    for (j, e), r in zip(cases, done):
+        runs[(e, eps_values[j])] = r
+        onset[e][j] = r.onset_gamma
     refs = [openwind_map_reference(zeta, eps, gamma0, gamma_end) for eps in eps_values]
     lam = {"losses": _td.effective_lambda(losses="diffrepr", radiation="perfectly_open"),
            "radiation": _td.effective_lambda(losses=False, radiation="unflanged"),
