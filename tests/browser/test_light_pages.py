@@ -16,7 +16,8 @@ The :data:`N_HEAVIEST` pages that fetch the most are then loaded again over a
 :data:`MBIT_S` Mbit/s connection with :data:`LATENCY_MS` ms of latency
 (chromium's throttling, CDP ``Network.emulateNetworkConditions``, no cache):
 their first contentful paint (``performance.getEntriesByType('paint')``) is
-within :data:`FIRST_PAINT_S` s.  The time until the first explorer's picture
+within :data:`FIRST_PAINT_S` s.  They are loaded one after the other while
+no JupyterLab Run All runs on another worker (``machine_use``).  The time until the first explorer's picture
 has arrived is printed beside it.
 """
 from __future__ import annotations
@@ -91,13 +92,26 @@ def test_a_page_fetches_only_the_frames_its_explorers_show(loads):
     assert any(v["n_explorers"] for v in loads.values())
 
 
+@pytest.fixture(scope="session")
+def throttled(browser, compressing_book_server, loads, machine_use, once_per_run):
+    """``[(page, visit)]`` of the :data:`N_HEAVIEST` pages that fetch the most, each
+    loaded over the throttled connection, heaviest first.
+
+    The five are timed one after the other under one hold of the machine (no
+    JupyterLab Run All loads the other worker meanwhile), once in the run: a
+    worker that waits for the machine waits once, not before each page."""
+    heaviest = sorted(loads, key=lambda p: -loads[p]["wire"])[:N_HEAVIEST]
+
+    def measure():
+        with machine_use(exclusive=True):
+            return [[p, _visit(browser, f"{compressing_book_server}/{p}.html", throttle=True)]
+                    for p in heaviest]
+    return once_per_run("light-throttled-" + ",".join(heaviest), measure)
+
+
 @pytest.mark.parametrize("rank", range(N_HEAVIEST))
-def test_the_heaviest_pages_paint_within_3_s_at_5_mbit(browser, compressing_book_server,
-                                                        loads, rank, machine_use):
-    page_name = sorted(loads, key=lambda p: -loads[p]["wire"])[rank]
-    # a time: measured while no JupyterLab Run All loads the other worker
-    with machine_use(exclusive=True):
-        v = _visit(browser, f"{compressing_book_server}/{page_name}.html", throttle=True)
+def test_the_heaviest_pages_paint_within_3_s_at_5_mbit(throttled, rank):
+    page_name, v = throttled[rank]
     fcp = v["paint"].get("first-contentful-paint")
     frame = v["first_frame"]
     print(f"{page_name} at {MBIT_S} Mbit/s: first contentful paint "
