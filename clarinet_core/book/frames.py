@@ -3,7 +3,7 @@ computed in worker processes, and kept between builds.
 
 Frames are computed in :data:`WORKERS` forked processes (so that functions
 defined in a notebook work), drawn at :data:`clarinet_core.book.images.DPI` and
-stored as palette PNGs; audio as 11 025 Hz Ogg Vorbis.  They are kept in
+stored as palette PNGs (:func:`clarinet_core.book.images.frame_png`); audio as 11 025 Hz Ogg Vorbis.  They are kept in
 ``frames/`` of the package's cache directory (:func:`cache_dir`;
 the build directory of a clone when the book is built with its Makefile), keyed by the parameters and the
 source of ``clarinet_core`` (:func:`frame_key`), so that a rebuild with unchanged code
@@ -26,7 +26,7 @@ from clarinet_core.book.audio import LabelledAudio
 from clarinet_core.experiments.paths import cache_root
 from clarinet_core.book.figures._style import new_figure
 from clarinet_core.book.images import (AUDIO_QUALITY, AUDIO_RATE, COLORS, DPI, compact_ogg,
-                                       compact_png, figure_png, render_png)
+                                       compact_png, figure_png, frame_png)
 
 __all__ = ["WORKERS", "FrameError", "compute_frames", "cache_dir", "frame_key", "files_dir",
            "store_file"]
@@ -83,7 +83,7 @@ def _frame(values):
     fig_func, fixed, extra, dpi = _JOB
     kw = {**fixed, **values}
     try:
-        png, err = compact_png(render_png(fig_func, dpi=dpi, **kw)), None
+        png, err = frame_png(fig_func(**kw), dpi=dpi), None
     except Exception as exc:           # an out-of-domain combination: say so in the frame
         png, err = compact_png(_error_png(exc, dpi)), f"{type(exc).__name__}: {exc}"
     below = None

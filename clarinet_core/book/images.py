@@ -2,21 +2,23 @@
 
 The book shows :data:`PX_PER_INCH` CSS pixels per figure inch.  Static
 figures, explorer frames and live explorer pictures are encoded here: a
-matplotlib figure to PNG (:func:`figure_png`, :func:`fast_png`, :func:`rgba_png`), a palette PNG
-(:func:`compact_png`), a resampled WAV (:func:`compact_wav`) and the sound of
-an explorer frame as Ogg Vorbis (:func:`compact_ogg`), a format every current
+matplotlib figure to PNG (:func:`figure_png`, :func:`fast_png`, :func:`rgba_png`),
+a palette PNG (:func:`compact_png`; :func:`frame_png` draws a precomputed
+picture straight into one), a resampled WAV (:func:`compact_wav`) and the
+sound of an explorer frame as Ogg Vorbis (:func:`compact_ogg`), a format every current
 browser plays, about ten times smaller than the WAV.
 """
 from __future__ import annotations
 
 import io
+import math
 import wave
 
 import numpy as np
 
 __all__ = ["PX_PER_INCH", "FRAME_SCALE", "DPI", "COLORS", "AUDIO_RATE", "LIVE_DPI",
            "AUDIO_QUALITY", "css_width", "compact_png", "compact_wav", "compact_ogg",
-           "fast_png", "rgba_png", "figure_png",
+           "fast_png", "rgba_png", "figure_png", "frame_png",
            "render_png"]
 
 #: CSS pixels per figure inch in the book — the inline backend and the
@@ -55,15 +57,64 @@ def css_width(png, dpi):
     return round(width_px * PX_PER_INCH / dpi)
 
 
+def _palette_png(im, colors):
+    from PIL import Image
+
+    q = im.convert("RGB").quantize(colors=colors, method=Image.Quantize.MEDIANCUT,
+                                   dither=Image.Dither.NONE)
+    out = io.BytesIO()
+    q.save(out, format="PNG", optimize=True)
+    return out.getvalue()
+
+
 def compact_png(png, colors=COLORS):
     """A PNG re-encoded with a palette of ``colors`` colours (no dithering), optimised."""
     from PIL import Image
 
-    im = Image.open(io.BytesIO(png)).convert("RGB")
-    q = im.quantize(colors=colors, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
-    out = io.BytesIO()
-    q.save(out, format="PNG", optimize=True)
-    return out.getvalue() if out.tell() < len(png) else png
+    out = _palette_png(Image.open(io.BytesIO(png)), colors)
+    return out if len(out) < len(png) else png
+
+
+#: Agg renderers kept in this process, by (width, height, dpi), for :func:`frame_png`
+_RENDERERS: dict = {}
+
+
+def frame_png(fig, dpi=DPI, colors=COLORS):
+    """The palette PNG of a precomputed picture: the bytes of
+    ``compact_png(figure_png(fig, dpi), colors)`` for a figure whose palette PNG
+    is the smaller, without encoding and decoding the full-colour PNG between.
+
+    The figure (closed after) is drawn into an Agg renderer this process keeps
+    for its size, with the glyphs of its texts kept (:func:`_cache_texts`): the
+    frames of an explorer share their size, tick labels and axis labels, which
+    matplotlib then lays out and rasterises once (its text and mathtext caches
+    hold per renderer).  A renderer is cleared before each drawing.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.backends.backend_agg import FigureCanvasAgg, RendererAgg
+    from PIL import Image
+
+    try:
+        fig.set_dpi(dpi)
+        canvas = FigureCanvasAgg(fig)
+        w, h = canvas.get_width_height(physical=True)
+        key = (w, h, fig.dpi)
+        renderer = _RENDERERS.get(key)
+        if renderer is None:
+            if len(_RENDERERS) >= 8:
+                _RENDERERS.pop(next(iter(_RENDERERS)))
+            renderer = _RENDERERS[key] = RendererAgg(w, h, fig.dpi)
+            _cache_texts(renderer)
+        # the canvas draws into the kept renderer (FigureCanvasAgg.get_renderer
+        # reuses the renderer it holds for its key; with another key it makes
+        # one of its own, and the picture is the same)
+        canvas.renderer, canvas._lastKey = renderer, key
+        canvas.draw()
+        im = Image.frombuffer("RGBA", canvas.get_width_height(physical=True),
+                              canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+        return _palette_png(im, colors)
+    finally:
+        plt.close(fig)
 
 
 def compact_wav(wav, rate=AUDIO_RATE):
@@ -167,3 +218,91 @@ def figure_png(fig, dpi=80):
 def render_png(fig_func, dpi=80, **kwargs):
     """Draw ``fig_func(**kwargs)`` and return the PNG bytes (figure closed)."""
     return figure_png(fig_func(**kwargs), dpi=dpi)
+
+
+#: rcParams that change how a text's glyphs are laid out and rasterised
+_TEXT_RC = ("text.hinting", "text.hinting_factor", "text.kerning_factor", "text.antialiased",
+            "mathtext.fontset", "mathtext.default", "mathtext.fallback")
+
+
+def _cache_texts(renderer, size=4096):
+    """Keep the glyph bitmaps of the texts ``renderer`` (an Agg renderer) draws,
+    by text, font, angle, resolution and exact position: a text drawn again at
+    the same place (a legend entry, a title, an axis label after a slider
+    step) is composited from them without laying it out and rasterising its
+    glyphs again.  The colour is applied at each drawing.  The bitmaps are
+    those matplotlib's ``RendererAgg.draw_text`` makes (its glyph loop, as of
+    matplotlib 3.11), so the pixels are the same; with another renderer
+    nothing is cached.  Installed once per renderer; returns whether it is."""
+    import collections
+
+    import matplotlib
+    from matplotlib.backends import backend_agg
+
+    if "draw_text" in vars(renderer):
+        return True
+    if not hasattr(renderer, "_draw_text_glyphs_and_boxes"):
+        return False
+    store = collections.OrderedDict()
+    draw_text = renderer.draw_text
+    rc = matplotlib.rcParams
+
+    def glyphs_of(gc, x, y, s, prop, angle, ismath, mtext):
+        """[(bitmap, left, bottom)] of the text's glyphs and its boxes (mathtext rules)."""
+        flags = backend_agg.get_hinting_flag()
+        if ismath:
+            parse = renderer.mathtext_parser.parse(s, renderer.dpi, prop,
+                                                   antialiased=gc.get_antialiased())
+            glyphs = [(font, size, glyph_index, 0, 1, dx, dy)
+                      for font, size, _char, glyph_index, dx, dy in parse.glyphs]
+            boxes = list(parse.rects)
+        else:
+            font = renderer._prepare_font(prop)
+            items = font._layout(
+                s, flags=flags,
+                features=mtext.get_fontfeatures() if mtext is not None else None,
+                language=mtext.get_language() if mtext is not None else None)
+            size = prop.get_size_in_points()
+            glyphs = [(item.ft_object, size, item.glyph_index, 0, 1, item.x, item.y)
+                      for item in items]
+            boxes = []
+        cos, sin = math.cos(math.radians(angle)), math.sin(math.radians(angle))
+        mode = (backend_agg.RenderMode.NORMAL if gc.get_antialiased()
+                else backend_agg.RenderMode.MONO)
+        out = []
+        for font, size, glyph_index, slant, extend, dx, dy in glyphs:   # as matplotlib
+            font.set_size(size, renderer.dpi)
+            font._set_transform(
+                (0x10000 * np.array([[cos, -sin], [sin, cos]])
+                 @ [[extend, extend * slant], [0, 1]]).round().astype(int),
+                [round(0x40 * (x + dx * cos - dy * sin)),
+                 round(0x40 * (renderer.height - y + dx * sin + dy * cos))])
+            bitmap = font._render_glyph(glyph_index, flags, mode)
+            buffer = np.array(bitmap.buffer, copy=True)
+            if not gc.get_antialiased():
+                buffer *= 0xff
+            out.append((buffer, bitmap.left, int(renderer.height) - bitmap.top + buffer.shape[0]))
+        return out, boxes
+
+    def cached_draw_text(gc, x, y, s, prop, angle, ismath=False, mtext=None):
+        if ismath == "TeX":
+            return draw_text(gc, x, y, s, prop, angle, ismath=ismath, mtext=mtext)
+        key = (s, hash(prop), angle, bool(ismath), gc.get_antialiased(), renderer.dpi,
+               renderer.height, x, y, tuple(repr(rc[k]) for k in _TEXT_RC),
+               repr(mtext.get_fontfeatures()) if mtext is not None else None,
+               repr(mtext.get_language()) if mtext is not None else None)
+        hit = store.get(key)
+        if hit is None:
+            hit = store[key] = glyphs_of(gc, x, y, s, prop, angle, ismath, mtext)
+            if len(store) > size:
+                store.popitem(last=False)
+        else:
+            store.move_to_end(key)
+        bitmaps, boxes = hit
+        for buffer, left, bottom in bitmaps:
+            renderer._renderer.draw_text_image(buffer, left, bottom, 0, gc)
+        if boxes:
+            renderer._draw_text_glyphs_and_boxes(gc, x, y, angle, (), boxes)
+
+    renderer.draw_text = cached_draw_text
+    return True

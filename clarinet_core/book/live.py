@@ -54,7 +54,7 @@ from clarinet_core.book.audio import player_html
 from clarinet_core.book.frames import WORKERS, compute_frames, store_file
 from clarinet_core.book.grids import (_css_token, frame_class, grid_spec, slider_grid,
                                       value_label)
-from clarinet_core.book.images import DPI, LIVE_DPI, css_width, fast_png
+from clarinet_core.book.images import DPI, LIVE_DPI, _cache_texts, css_width, fast_png
 
 __all__ = ["ENV_VAR", "FILES_URL_DIR", "REGISTRY", "static_mode", "caption_widget",
            "mode_line", "promise_line", "files_url", "static_explorer", "LiveFigure",
@@ -650,94 +650,6 @@ class _KeptTightbbox:
         for axis in self.axes_list:
             axis.__dict__.pop("get_tightbbox", None)
         return False
-
-
-#: rcParams that change how a text's glyphs are laid out and rasterised
-_TEXT_RC = ("text.hinting", "text.hinting_factor", "text.kerning_factor", "text.antialiased",
-            "mathtext.fontset", "mathtext.default", "mathtext.fallback")
-
-
-def _cache_texts(renderer, size=4096):
-    """Keep the glyph bitmaps of the texts ``renderer`` (an Agg renderer) draws,
-    by text, font, angle, resolution and exact position: a text drawn again at
-    the same place (a legend entry, a title, an axis label after a slider
-    step) is composited from them without laying it out and rasterising its
-    glyphs again.  The colour is applied at each drawing.  The bitmaps are
-    those matplotlib's ``RendererAgg.draw_text`` makes (its glyph loop, as of
-    matplotlib 3.11), so the pixels are the same; with another renderer
-    nothing is cached.  Installed once per renderer; returns whether it is."""
-    import collections
-
-    import matplotlib
-    from matplotlib.backends import backend_agg
-
-    if "draw_text" in vars(renderer):
-        return True
-    if not hasattr(renderer, "_draw_text_glyphs_and_boxes"):
-        return False
-    store = collections.OrderedDict()
-    draw_text = renderer.draw_text
-    rc = matplotlib.rcParams
-
-    def glyphs_of(gc, x, y, s, prop, angle, ismath, mtext):
-        """[(bitmap, left, bottom)] of the text's glyphs and its boxes (mathtext rules)."""
-        flags = backend_agg.get_hinting_flag()
-        if ismath:
-            parse = renderer.mathtext_parser.parse(s, renderer.dpi, prop,
-                                                   antialiased=gc.get_antialiased())
-            glyphs = [(font, size, glyph_index, 0, 1, dx, dy)
-                      for font, size, _char, glyph_index, dx, dy in parse.glyphs]
-            boxes = list(parse.rects)
-        else:
-            font = renderer._prepare_font(prop)
-            items = font._layout(
-                s, flags=flags,
-                features=mtext.get_fontfeatures() if mtext is not None else None,
-                language=mtext.get_language() if mtext is not None else None)
-            size = prop.get_size_in_points()
-            glyphs = [(item.ft_object, size, item.glyph_index, 0, 1, item.x, item.y)
-                      for item in items]
-            boxes = []
-        cos, sin = math.cos(math.radians(angle)), math.sin(math.radians(angle))
-        mode = (backend_agg.RenderMode.NORMAL if gc.get_antialiased()
-                else backend_agg.RenderMode.MONO)
-        out = []
-        for font, size, glyph_index, slant, extend, dx, dy in glyphs:   # as matplotlib
-            font.set_size(size, renderer.dpi)
-            font._set_transform(
-                (0x10000 * np.array([[cos, -sin], [sin, cos]])
-                 @ [[extend, extend * slant], [0, 1]]).round().astype(int),
-                [round(0x40 * (x + dx * cos - dy * sin)),
-                 round(0x40 * (renderer.height - y + dx * sin + dy * cos))])
-            bitmap = font._render_glyph(glyph_index, flags, mode)
-            buffer = np.array(bitmap.buffer, copy=True)
-            if not gc.get_antialiased():
-                buffer *= 0xff
-            out.append((buffer, bitmap.left, int(renderer.height) - bitmap.top + buffer.shape[0]))
-        return out, boxes
-
-    def cached_draw_text(gc, x, y, s, prop, angle, ismath=False, mtext=None):
-        if ismath == "TeX":
-            return draw_text(gc, x, y, s, prop, angle, ismath=ismath, mtext=mtext)
-        key = (s, hash(prop), angle, bool(ismath), gc.get_antialiased(), renderer.dpi,
-               renderer.height, x, y, tuple(repr(rc[k]) for k in _TEXT_RC),
-               repr(mtext.get_fontfeatures()) if mtext is not None else None,
-               repr(mtext.get_language()) if mtext is not None else None)
-        hit = store.get(key)
-        if hit is None:
-            hit = store[key] = glyphs_of(gc, x, y, s, prop, angle, ismath, mtext)
-            if len(store) > size:
-                store.popitem(last=False)
-        else:
-            store.move_to_end(key)
-        bitmaps, boxes = hit
-        for buffer, left, bottom in bitmaps:
-            renderer._renderer.draw_text_image(buffer, left, bottom, 0, gc)
-        if boxes:
-            renderer._draw_text_glyphs_and_boxes(gc, x, y, angle, (), boxes)
-
-    renderer.draw_text = cached_draw_text
-    return True
 
 
 #: backgrounds kept per figure (a slider moved back and forth between values
