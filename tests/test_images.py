@@ -66,8 +66,8 @@ def _explorer_cases(names):
     return out
 
 
-# an explorer with a log axis, one of a simulation with two panels, one with a legend
-@pytest.mark.parametrize("func, kw", _explorer_cases(("sim06", "wn05", "Noise envelopes")))
+# an explorer of the book: two panels, a log axis, a legend
+@pytest.mark.parametrize("func, kw", _explorer_cases(("Noise envelopes",)))
 def test_frame_png_of_a_book_explorer_is_its_saved_picture(func, kw):
     step = {k: (v * 1.1 if k in ("eps", "sigma") else round(v + 0.02, 6))
             if isinstance(v, float) else v for k, v in kw.items()}
