@@ -85,7 +85,8 @@ def frame_png(fig, dpi=DPI, colors=COLORS):
     is the smaller, without encoding and decoding the full-colour PNG between.
 
     The figure (closed after) is drawn into an Agg renderer this process keeps
-    for its size, with the glyphs of its texts kept (:func:`_cache_texts`): the
+    for its size, with the glyphs of its texts kept (as the live explorers keep
+    them, :class:`clarinet_core.book.live.LiveFigure`): the
     frames of an explorer share their size, tick labels and axis labels, which
     matplotlib then lays out and rasterises once (its text and mathtext caches
     hold per renderer).  A renderer is cleared before each drawing.

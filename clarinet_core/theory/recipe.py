@@ -568,9 +568,18 @@ def observed_onset(gamma, x, zeta, *, lam=1.0, level=W_MACRO):
     if len(gamma) != len(x):
         raise ValueError(f"gamma and x must have the same length ({len(gamma)} != {len(x)})")
     g = np.array([float(v) for v in gamma])
-    w = np.abs(np.array([float(v) for v in x]) - np.asarray(fixed_point(g, zeta, lam=la)))
-    start = int(np.searchsorted(g, gamma_st(zeta, lam=la)))
+    x_star, start = _onset_reference(g, zeta, la)
+    w = np.abs(np.array([float(v) for v in x]) - x_star)
     return envelope_level(w, level, gamma=g, start=start)
+
+
+def _onset_reference(g, zeta, lam):
+    """What the observed onset of a ramp ``g`` (γ_n, float64) is measured from:
+    x*(γ_n; ζ, λ) and the first n with γ_n >= γ_st(ζ, λ) (checked inputs).  The
+    ensemble form of :func:`observed_onset`
+    (:func:`clarinet_core.experiments.cases.run_thresholds`) reads it here too."""
+    return (np.asarray(fixed_point(g, zeta, lam=lam), float),
+            int(np.searchsorted(g, gamma_st(zeta, lam=lam))))
 
 
 @reads_numbers

@@ -13,7 +13,7 @@ import numpy as np
 
 from clarinet_core.numerics.arith import check_array, check_positive, check_zeta
 from clarinet_core.theory.envelope import W_MACRO
-from clarinet_core.theory.fixed_point import fixed_point, gamma_st
+from clarinet_core.theory.recipe import _onset_reference
 
 __all__ = ["precision_sigma", "run_thresholds"]
 
@@ -28,8 +28,9 @@ def run_thresholds(gamma, X, zeta, level=W_MACRO):
 
     The criterion of :func:`clarinet_core.observed_threshold`: first n with
     γ_n >= γ_st and ``|x_n - x*(γ_n)| > level`` (γ_n: the nominal ramp),
-    applied to every run at once (the same operations on each run as
-    :func:`clarinet_core.theory.recipe.observed_onset`, hence the same n).
+    applied to every run at once: x* and the start at γ_st are those of
+    :func:`clarinet_core.theory.recipe.observed_onset` (read from the same
+    place), and the same comparison on each run gives the same n.
 
     Parameters
     ----------
@@ -56,8 +57,8 @@ def run_thresholds(gamma, X, zeta, level=W_MACRO):
         raise ValueError(f"X must hold runs of the length of gamma ({g.size}), "
                          f"got shape {X.shape}")
     check_array("X", X.ravel())
-    start = int(np.searchsorted(g, gamma_st(zeta)))
-    above = np.abs(X - np.asarray(fixed_point(g, zeta), float))[:, start:] > level
+    x_star, start = _onset_reference(g, zeta, 1.0)
+    above = np.abs(X - x_star)[:, start:] > level
     reached = above.any(axis=1)
     return np.where(reached, above.argmax(axis=1) + start, np.nan)
 
