@@ -384,11 +384,12 @@ def watch_network(context, page):
     return cdp, so_far
 
 
-def settled_before_a_slider_moves(page, so_far, timeout):
+def settled_before_a_slider_moves(page, so_far, timeout, idle=True):
     """What a reader's browser has fetched once the page has settled untouched:
     painted, widgets rendered, the first explorer's picture arrived, the
     network idle (:func:`watch_network`'s record, with the paint entries (ms),
-    ``first_frame`` and ``n_explorers``)."""
+    ``first_frame`` and ``n_explorers``; ``idle=False``: without waiting for
+    the network to be idle, the record of what has arrived by then)."""
     page.wait_for_function(JS_FIRST_PAINT, timeout=timeout)
     paint = {e["name"]: e["startTime"] for e in page.evaluate(
         "() => performance.getEntriesByType('paint').map(e => e.toJSON())")}
@@ -398,7 +399,8 @@ def settled_before_a_slider_moves(page, so_far, timeout):
     if n_explorers:
         page.wait_for_function(JS_FIRST_FRAME, timeout=timeout)
         first_frame = page.evaluate(JS_FIRST_FRAME)["t"]
-    page.wait_for_load_state("networkidle", timeout=timeout)
+    if idle:
+        page.wait_for_load_state("networkidle", timeout=timeout)
     return dict(so_far(), paint=paint, first_frame=first_frame, n_explorers=n_explorers)
 
 

@@ -39,8 +39,10 @@ WAIT_MS = 60_000
 
 
 def _visit(browser, url, throttle=False):
-    """Load ``url`` in a new context over a throttled connection; what it fetched
-    before a slider moves (``conftest.settled_before_a_slider_moves``)."""
+    """Load ``url`` in a new context over a throttled connection, until the first
+    explorer's picture has arrived (``conftest.settled_before_a_slider_moves``
+    without waiting for the network to be idle: what the pages fetch is
+    measured unthrottled, by ``loads``)."""
     context = browser.new_context(viewport={"width": 1280, "height": 900},
                                   service_workers="block")
     try:
@@ -52,7 +54,7 @@ def _visit(browser, url, throttle=False):
                 "offline": False, "latency": LATENCY_MS,
                 "downloadThroughput": rate, "uploadThroughput": rate})
         page.goto(url, wait_until="load", timeout=WAIT_MS)
-        return settled_before_a_slider_moves(page, so_far, WAIT_MS)
+        return settled_before_a_slider_moves(page, so_far, WAIT_MS, idle=False)
     finally:
         context.close()
 
@@ -110,14 +112,14 @@ def throttled(browser, compressing_book_server, loads, machine_use, once_per_run
 
 
 @pytest.mark.parametrize("rank", range(N_HEAVIEST))
-def test_the_heaviest_pages_paint_within_3_s_at_5_mbit(throttled, rank):
+def test_the_heaviest_pages_paint_within_3_s_at_5_mbit(throttled, loads, rank):
     page_name, v = throttled[rank]
     fcp = v["paint"].get("first-contentful-paint")
     frame = v["first_frame"]
     print(f"{page_name} at {MBIT_S} Mbit/s: first contentful paint "
           f"{fcp / 1e3 if fcp is not None else float('nan'):.2f} s, first explorer picture "
           + (f"{frame / 1e3:.2f} s" if frame else "none")
-          + f"; {_mb(v['wire'])} on the wire before a slider moves")
+          + f"; {_mb(loads[page_name]['wire'])} on the wire before a slider moves")
     assert fcp is not None, f"{page_name}: no first-contentful-paint entry"
     assert fcp <= FIRST_PAINT_S * 1e3, (
         f"{page_name}: first contentful paint after {fcp / 1e3:.2f} s at {MBIT_S} Mbit/s "
