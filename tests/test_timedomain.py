@@ -300,6 +300,27 @@ def test_run_many_is_run_of_each_with_the_missing_runs_in_workers():
         np.testing.assert_array_equal(r.env_w, m.env_w)
 
 
+def _run_many_in(queue, ps):
+    runs = td.run_many(ps, workers=2)
+    queue.put([r.from_cache for r in runs])
+
+
+def test_run_many_in_a_daemonic_process_runs_openwind_itself():
+    # a worker of a multiprocessing pool (or of a Dask cluster) may not start
+    # processes: the runs are computed in it, one after the other
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("fork")
+    queue = ctx.Queue()
+    ps = [td.RunParams(eps=0.02, gamma_end=0.25, l_ele=0.1, order=4, zeta=z)
+          for z in (0.4, 0.5)]
+    proc = ctx.Process(target=_run_many_in, args=(queue, ps), daemon=True)
+    proc.start()
+    proc.join(timeout=120)
+    assert proc.exitcode == 0
+    assert queue.get(timeout=10) == [False, False]            # openwind ran in it
+
+
 def test_run_many_names_a_bad_worker_count():
     with pytest.raises(ValueError, match="workers"):
         td.run_many([td.RunParams(l_ele=0.1, order=4)], workers=0)

@@ -37,8 +37,9 @@ from the disk is computed under an exclusive lock of its key (``fcntl.flock``
 on ``<key>.lock`` beside the file, where the system has it): a second
 process or thread that asks for the same key meanwhile waits, then reads the
 stored result instead of computing it again.  A computation only asks for
-results it depends on, so two holders never wait for each other.  A file that cannot be
-read is recomputed with a :class:`CacheWarning` and overwritten.  Old files
+results it depends on, so two holders never wait for each other.  A file
+that cannot be read is recomputed with a :class:`CacheWarning` and
+overwritten.  Old files
 of a changed code are not read again; ``clear_cache(disk=True)`` removes
 them.
 

@@ -29,8 +29,8 @@ ramp ``γ(t) = γ_0 + (dγ/dt) t`` has the rate per round trip
 ``ε = (dγ/dt) · 2L/c``.
 
 This module builds the openwind instrument and player for given article
-parameters (:func:`run`), converts the recorded pressure and flow to the
-map's variables, detects the onset of the oscillation with one criterion
+parameters (:func:`run`; :func:`run_many` runs a list side by side),
+converts the recorded pressure and flow to the map's variables, detects the onset of the oscillation with one criterion
 (:func:`onset`), computes the "map signal" that openwind must converge to
 (:func:`clarinet_core.experiments.time_signals.map_signal`), and keeps openwind's raw output on disk
 (:func:`openwind_raw`, the one physics cache of
@@ -50,6 +50,7 @@ import contextlib
 import importlib.metadata
 import io
 import math
+import multiprocessing
 import numbers
 import os
 import time
@@ -69,7 +70,8 @@ from clarinet_core.experiments.cache import cached
 from clarinet_core.experiments.paths import cache_root
 
 __all__ = ["OPENWIND_VERSION", "QUASI_STATIC_REED", "CLARINET_REED",
-           "MESHES", "RADIATIONS", "LOSSES", "RunParams", "Run", "run", "run_many", "openwind_raw",
+           "MESHES", "RADIATIONS", "LOSSES", "RunParams", "Run", "run", "run_many",
+           "openwind_raw",
            "cache_dir", "sound_speed", "round_trip_time", "rate_from_eps",
            "eps_from_rate", "effective_lambda", "bore_static_threshold"]
 
@@ -498,7 +500,8 @@ def run_many(params, workers=None):
     ----------
     params : sequence of RunParams
     workers : int, optional
-        Processes running openwind at once (1: none, every run in this process).
+        Processes running openwind at once, in [1, 256] (1: every run in this
+        process, as in a daemonic process, which may not start any).
 
     Returns
     -------
@@ -510,7 +513,9 @@ def run_many(params, workers=None):
             else (os.cpu_count() or 1)
     check_int("workers", workers, 1, 256)
     missing = list({p: None for p in P if not os.path.isfile(openwind_raw.path(p))})
-    if workers > 1 and len(missing) > 1:
+    # a daemonic process (a worker of a multiprocessing pool or of a Dask
+    # cluster) may not start processes: it runs them itself
+    if workers > 1 and len(missing) > 1 and not multiprocessing.current_process().daemon:
         missing.sort(key=_cost, reverse=True)
         with concurrent.futures.ProcessPoolExecutor(min(int(workers), len(missing))) as pool:
             for f in [pool.submit(_stored_raw, p) for p in missing]:

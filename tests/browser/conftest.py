@@ -18,7 +18,10 @@
   a page loads it once and evaluates every registered script on it (the
   scripts registered with ``dark=True`` once more after the colour scheme
   turns dark, at the desktop width); ``visit(page, width, "problems")`` is
-  what the page's events reported (``watch_problems``).
+  what the page's events reported (``watch_problems``), and
+  ``visit(page, LIGHT_WIDTH, "network")`` what the page fetched before a slider
+  moves (``watch_network``, ``settled_before_a_slider_moves``).  The pages
+  come from ``compressing_book_server``.
 * ``once_per_run(key, compute)`` (``tests/conftest.py``): ``compute()`` run once
   per test run, also when the tests are spread over pytest-xdist workers: the
   first worker that asks computes and stores the result (JSON) in a directory
@@ -413,11 +416,14 @@ LIGHT_WIDTH = "desktop1300"
 def visit(visible_scrollbar_browser, compressing_book_server, once_per_run):
     """``visit(page, width, script)``: what ``script`` returned on the page.
 
-    Each page is loaded once per width in the whole run (``once_per_run``), as a
-    reader sees it once it has settled (MathJax typeset, widgets rendered, every
-    image loaded, even the lazy ones), and every script registered with
-    :func:`page_script` runs on that one load.  Every module registers its
-    scripts at import, so each worker knows them all before its first visit.
+    Each page is loaded once per width in the whole run (``once_per_run``), from
+    the compressing server, as a reader sees it once it has settled (MathJax
+    typeset, widgets rendered, every image loaded, even the lazy ones), and
+    every script registered with :func:`page_script` runs on that one load.  At
+    :data:`LIGHT_WIDTH` the browser's cache is off and what the page fetched is
+    recorded first, before the lazy pictures and the sounds are loaded
+    (``"network"``).  Every module registers its scripts at import, so each
+    worker knows them all before its first visit.
     """
     from playwright.sync_api import TimeoutError as PWTimeout
 
