@@ -30,8 +30,8 @@ ramp ``γ(t) = γ_0 + (dγ/dt) t`` has the rate per round trip
 
 This module builds the openwind instrument and player for given article
 parameters (:func:`run`; :func:`run_many` runs a list side by side),
-converts the recorded pressure and flow to the map's variables, detects the onset of the oscillation with one criterion
-(:func:`onset`), computes the "map signal" that openwind must converge to
+converts the recorded pressure and flow to the map's variables, detects the
+onset of the oscillation with one criterion (:func:`onset`), computes the "map signal" that openwind must converge to
 (:func:`clarinet_core.experiments.time_signals.map_signal`), and keeps openwind's raw output on disk
 (:func:`openwind_raw`, the one physics cache of
 :mod:`clarinet_core.experiments.cache`, keyed by all parameters, the openwind
@@ -490,10 +490,9 @@ def _cost(P):
 def run_many(params, workers=None):
     """:func:`run` for each of ``params``, the missing openwind runs side by side.
 
-    The runs whose raw output is not stored yet are computed first, each in
-    a worker process of its own (``workers`` at once, by default one per
-    core the process may use), the longest first; then every run is read
-    from the store in order.  The results are those of :func:`run`, one by
+    The runs whose raw output is not stored yet are computed first by
+    ``workers`` worker processes (by default one per core the process may
+    use), the longest first; then every run is read from the store in order.  The results are those of :func:`run`, one by
     one.
 
     Parameters

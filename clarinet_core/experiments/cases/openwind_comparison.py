@@ -123,14 +123,14 @@ def openwind_convergence(eps_values=(0.01, 0.005),
     the map signal's, seconds.
     """
     cases = [(eps, m) for eps in eps_values for m in meshes]
-    done = _td.run_many([_td.RunParams(zeta=zeta, eps=eps, gamma0=gamma0,
-                                       gamma_end=gamma_end, rise=rise, **openwind_mesh(m))
-                         for eps, m in cases])
+    done = dict(zip(cases, _td.run_many([
+        _td.RunParams(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end, rise=rise,
+                      **openwind_mesh(m)) for eps, m in cases])))
     runs, maps, rows = {}, {}, []
     for eps in eps_values:
         maps[eps] = ref = openwind_map_reference(zeta, eps, gamma0, gamma_end, rise=rise)
         for m in meshes:
-            runs[(eps, m)] = r = done[cases.index((eps, m))]
+            runs[(eps, m)] = r = done[(eps, m)]
             rows.append({"eps": eps, "mesh": m, "l_ele": r.params.l_ele,
                          "order": r.params.order, "n_dof": r.n_dof, "dt": r.dt,
                          "onset": r.onset_gamma,
@@ -171,9 +171,9 @@ def openwind_start(eps_values=(0.01, 0.005), meshes=("fine", "finer", "converged
     with the step).
     """
     cases = [(eps, m) for eps in eps_values for m in meshes]
-    done = _td.run_many([_td.RunParams(zeta=zeta, eps=eps, gamma0=gamma0,
-                                       gamma_end=gamma_end, rise=0.0, **openwind_mesh(m))
-                         for eps, m in cases])
+    done = dict(zip(cases, _td.run_many([
+        _td.RunParams(zeta=zeta, eps=eps, gamma0=gamma0, gamma_end=gamma_end, rise=0.0,
+                      **openwind_mesh(m)) for eps, m in cases])))
     conv = openwind_convergence(eps_values=eps_values, meshes=meshes, zeta=zeta,
                                 gamma0=gamma0, gamma_end=gamma_end, rise=rise)
     rows, runs, maps = [], {}, {}
@@ -185,7 +185,7 @@ def openwind_start(eps_values=(0.01, 0.005), meshes=("fine", "finer", "converged
                      "min_env_step": float(np.min(step_ref["env"][1])),
                      "min_env_rise": float(np.min(rise_ref["env"][1]))}
         for m in meshes:
-            runs[(eps, m)] = r = done[cases.index((eps, m))]
+            runs[(eps, m)] = r = done[(eps, m)]
             smooth = conv["runs"][(eps, m)]
             rip = [_run_ripple(x, at) for x in (r, smooth)]
             rows.append({"eps": eps, "mesh": m, "l_ele": r.params.l_ele,
